@@ -1,0 +1,1 @@
+"""Boundary-element solver: assembly, linear solve, force integration (plain arrays only)."""

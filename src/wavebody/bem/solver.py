@@ -1,0 +1,153 @@
+"""Frequency sweep of the radiation and diffraction problems for one rigid body.
+
+Per frequency: assemble the influence matrices once, factor once, and solve all radiation DOFs and
+all headings in one call. Two formulations are offered:
+
+- ``"direct"`` (potential formulation, Green's identity; the default, chosen because it is the
+  more accurate on the validation cases, see README):
+  (1/2) phi_i + sum_j D_ij phi_j = sum_j S_ij (dphi/dn)_j;
+- ``"source"`` (Garrison's source distribution): (1/2) sigma_i + sum_j K_ij sigma_j = (dphi/dn)_i,
+  phi = S sigma.
+
+Loads (time factor exp(-i omega t), pressure p = i omega rho phi, n out of the body):
+F_i = -i omega rho int phi n_i dS; for the radiation potential of unit velocity in DOF j this gives
+A_ij = -rho Re int phi_j n_i dS and B_ij = -rho omega Im int phi_j n_i dS.
+Zero and infinite frequency are the limits phi_z = 0 and phi = 0 on z = 0 (added mass only).
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Sequence
+
+import numpy as np
+
+from wavebody.bem.linear import factor_and_solve
+from wavebody.bem.panels import PanelArrays, generalized_normals, DOF_INDEX
+from wavebody.bem.rankine_matrices import rankine_matrices
+from wavebody.bem.results import DOF_NAMES, RawResults
+from wavebody.errors import SolverError
+from wavebody.mesh.mesh import Mesh
+from wavebody.waves.incident import incident_gradient, incident_potential
+
+log = logging.getLogger(__name__)
+
+FORMULATIONS = ("direct", "source")
+
+
+def _potentials(formulation: str, s: np.ndarray, x: np.ndarray, vn: np.ndarray, label: str) -> np.ndarray:
+    """Panel potentials for the Neumann data ``vn`` (n, m)."""
+    n = s.shape[0]
+    a = x.copy()
+    a[np.diag_indices(n)] += 0.5
+    if formulation == "direct":
+        return factor_and_solve(a, s @ vn, label=label)
+    sigma = factor_and_solve(a, vn.astype(a.dtype), label=label)
+    return s @ sigma
+
+
+def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float] = (0.0,), rho: float = 1025.0,
+          g: float = 9.81, water_depth: float = np.inf, rotation_center=(0.0, 0.0, 0.0),
+          dofs: Sequence[str] = DOF_NAMES, formulation: str = "direct", progress: bool = False) -> RawResults:
+    """Added mass, damping and excitation of a rigid body for a sweep of frequencies.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Wetted surface (z <= 0), normals out of the body.
+    omega : sequence of float
+        Angular frequencies (rad/s); 0 and inf give the added-mass limits.
+    wave_direction : sequence of float
+        Directions the incident waves travel to (rad).
+    rho, g : float
+        Water density (kg/m^3) and gravity (m/s^2).
+    water_depth : float
+        Depth (m); only ``inf`` (deep water) is implemented so far.
+    rotation_center : (3,) float
+        Point about which rotations and moments are taken (m).
+    dofs : sequence of str
+        Rigid-body DOF names, in the order of :data:`DOF_NAMES`.
+    formulation : {"direct", "source"}
+    progress : bool
+        Show a progress bar over frequencies.
+
+    Returns
+    -------
+    RawResults
+    """
+    from wavebody.bem.wave_matrices import wave_influence
+    from wavebody.green.infinite_depth import load_deep_water_table
+
+    if formulation not in FORMULATIONS:
+        raise SolverError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
+    if not np.isinf(water_depth):
+        raise SolverError("finite water depth is not implemented yet")
+    bad = [d for d in dofs if d not in DOF_INDEX]
+    if bad:
+        raise SolverError(f"unknown DOF names {bad}; allowed: {list(DOF_NAMES)}")
+    dofs = tuple(d for d in DOF_NAMES if d in dofs)
+    omegas = np.asarray(omega, dtype=float).ravel()
+    betas = np.asarray(wave_direction, dtype=float).ravel()
+    if np.any(omegas < 0) or np.any(np.isnan(omegas)):
+        raise SolverError(f"frequencies must be >= 0, got {omegas[(omegas < 0) | np.isnan(omegas)][:3]}")
+    if np.any(mesh.centers[:, 2] > 1e-9):
+        raise SolverError(f"mesh '{mesh.name}' has panels above the free surface; clip it first")
+
+    p = PanelArrays.from_mesh(mesh)
+    nrm = generalized_normals(p, rotation_center, dofs)
+    want_d = formulation == "direct"
+    s0, s1, x0, x1 = rankine_matrices(p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights, want_d)
+    s_plus = s0 + s1
+    x_plus = x0 + x1
+    tab = load_deep_water_table()
+
+    nw, nb, nd = len(omegas), len(betas), len(dofs)
+    added = np.zeros((nw, nd, nd))
+    damping = np.zeros((nw, nd, nd))
+    fk = np.full((nw, nb, nd), np.nan + 0j)
+    diff = np.full((nw, nb, nd), np.nan + 0j)
+    hask = np.full((nw, nb, nd), np.nan + 0j)
+    weighted = nrm * p.areas[:, None]  # (n, nd): n_i dS
+
+    iterator = range(nw)
+    if progress:
+        from tqdm.auto import tqdm
+
+        iterator = tqdm(iterator, desc="frequencies", unit="freq")
+    for iw in iterator:
+        w = omegas[iw]
+        label = f"omega = {w:.6g} rad/s"
+        if w == 0.0 or np.isinf(w):
+            sign = 1.0 if w == 0.0 else -1.0
+            s = -(s0 + sign * s1) / (4 * np.pi)
+            x = -(x0 + sign * x1) / (4 * np.pi)
+            phi = _potentials(formulation, s, x, nrm, label)
+            added[iw] = -rho * (weighted.T @ phi)
+            continue
+        k = w * w / g
+        s, x = wave_influence(k, p.centers, p.normals, p.areas, p.radii, p.corners, p.qpoints, p.qweights,
+                              s_plus, x_plus, want_d, tab)
+        # Neumann data: radiation (n_j) and diffraction (-dphi_I/dn, panel-averaged over the Gauss rule)
+        grads = np.stack([incident_gradient(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in betas])
+        dphi_dn = np.einsum("bnqk,nk,nq->bn", grads, p.normals, p.qweights) / p.areas[None, :]
+        phi_inc = np.stack([incident_potential(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in betas])
+        phi_inc_mean = np.einsum("bnq,nq->bn", phi_inc, p.qweights) / p.areas[None, :]
+        rhs = np.concatenate([nrm.astype(complex), -dphi_dn.T], axis=1)
+        phi = _potentials(formulation, s, x, rhs, label)
+        phi_rad = phi[:, :nd]
+        phi_dif = phi[:, nd:]
+        forces = weighted.T @ phi_rad  # (nd, nd): int phi_j n_i dS
+        added[iw] = -rho * forces.real
+        damping[iw] = -rho * w * forces.imag
+        diff[iw] = (-1j * w * rho * (weighted.T @ phi_dif)).T
+        fk[iw] = (-1j * w * rho * (weighted.T @ phi_inc_mean.T)).T
+        # Haskind: X_j = -i omega rho int (phi_I n_j - phi_j dphi_I/dn) dS
+        hask[iw] = -1j * w * rho * (phi_inc_mean @ weighted - (dphi_dn * p.areas[None, :]) @ phi_rad)
+        log.debug("solved %s", label)
+
+    return RawResults(
+        omega=omegas, wave_direction=betas, dofs=dofs, added_mass=added, radiation_damping=damping,
+        froude_krylov_force=fk, diffraction_force=diff, haskind_excitation_force=hask, rho=float(rho),
+        g=float(g), water_depth=float(water_depth), rotation_center=np.asarray(rotation_center, float),
+        nb_panels=p.n, settings={"formulation": formulation},
+    )

@@ -1,0 +1,194 @@
+"""Build the output :class:`xarray.Dataset` from the solver's :class:`~wavebody.bem.results.RawResults`.
+
+Example
+-------
+>>> import numpy as np
+>>> from wavebody.bem.results import RawResults
+>>> from wavebody.dataset.builder import build_dataset
+>>> n = np.full((1, 1, 1), np.nan + 0j)
+>>> raw = RawResults(omega=np.array([0.0]), wave_direction=np.array([0.0]), dofs=("Heave",),
+...                  added_mass=np.ones((1, 1, 1)), radiation_damping=np.zeros((1, 1, 1)),
+...                  froude_krylov_force=n, diffraction_force=n, haskind_excitation_force=n,
+...                  rho=1025.0, g=9.81, water_depth=np.inf, rotation_center=np.zeros(3), nb_panels=10)
+>>> ds = build_dataset(raw)
+>>> float(ds.period[0]), str(ds.radiating_dof[0].values)
+(inf, 'Heave')
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+import wavebody
+from wavebody.bem.results import RawResults
+from wavebody.dataset.schema import schema_entry
+from wavebody.waves.dispersion import wavenumber
+
+logger = logging.getLogger(__name__)
+
+
+def netcdf_safe_attrs(attrs: Mapping[str, Any], *, prefix: str = "") -> dict[str, Any]:
+    """Flatten a mapping into attributes that netCDF files can hold.
+
+    Nested mappings become ``<prefix><key>_<subkey>`` entries; booleans and ``None`` become the
+    strings ``"true"``, ``"false"`` and ``"none"``; numeric sequences become float or integer
+    arrays; other sequences and objects become strings.
+
+    Parameters
+    ----------
+    attrs : mapping
+        The attributes (for instance solver settings).
+    prefix : str
+        Prepended to every key.
+
+    Returns
+    -------
+    dict
+        Keys are strings; values are str, int, float, or 1-D numpy arrays of numbers.
+    """
+    out: dict[str, Any] = {}
+    for key, value in attrs.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            out.update(netcdf_safe_attrs(value, prefix=f"{name}_"))
+        else:
+            out[name] = _safe_value(value)
+    return out
+
+
+def _safe_value(value: Any) -> Any:
+    if value is None:
+        return "none"
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        return float(value)
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (list, tuple, np.ndarray)):
+        arr = np.asarray(value)
+        if arr.ndim == 1 and arr.size > 0 and arr.dtype.kind in "iu":
+            return arr.astype(np.int64)
+        if arr.ndim == 1 and arr.size > 0 and arr.dtype.kind == "f":
+            return arr.astype(np.float64)
+        if arr.ndim == 1 and all(isinstance(v, str) for v in arr.tolist()):
+            return ", ".join(arr.tolist())
+    return str(value)
+
+
+def _attrs(name: str) -> dict[str, str]:
+    entry = schema_entry(name)
+    return {"units": entry.units, "long_name": entry.long_name}
+
+
+def _check_shapes(raw: RawResults) -> tuple[np.ndarray, np.ndarray]:
+    omega = np.asarray(raw.omega, dtype=np.float64).reshape(-1)
+    beta = np.asarray(raw.wave_direction, dtype=np.float64).reshape(-1)
+    n_o, n_b, n_d = omega.size, beta.size, len(raw.dofs)
+    expected = {
+        "added_mass": (n_o, n_d, n_d),
+        "radiation_damping": (n_o, n_d, n_d),
+        "froude_krylov_force": (n_o, n_b, n_d),
+        "diffraction_force": (n_o, n_b, n_d),
+        "haskind_excitation_force": (n_o, n_b, n_d),
+    }
+    for field_name, shape in expected.items():
+        got = np.shape(getattr(raw, field_name))
+        if got != shape:
+            raise ValueError(f"RawResults.{field_name} has shape {got}, expected {shape} "
+                             f"(n_omega={n_o}, n_dir={n_b}, n_dof={n_d})")
+    if np.shape(raw.rotation_center) != (3,):
+        raise ValueError(f"RawResults.rotation_center has shape {np.shape(raw.rotation_center)}, expected (3,)")
+    return omega, beta
+
+
+def build_dataset(raw: RawResults, *, length_scale: float = 1.0) -> xr.Dataset:
+    """Assemble the results dataset (DESIGN.md section 3) from the solver's raw arrays.
+
+    Parameters
+    ----------
+    raw : RawResults
+        Coefficients of one body for a sweep of frequencies and headings (SI units).
+    length_scale : float
+        The length a (m) of the dimensionless frequency nu = omega^2 a / g; > 0.
+
+    Returns
+    -------
+    xarray.Dataset
+        Coordinates ``omega`` (rad/s) with ``period`` (s; inf at omega = 0, 0 at omega = inf),
+        ``wavenumber`` (rad/m), ``wavelength`` (m) and ``nu`` along it; ``wave_direction`` (rad),
+        ``radiating_dof``, ``influenced_dof``, ``space_coordinate``; scalars ``g``, ``rho``,
+        ``water_depth`` and ``rotation_center`` (m). Variables ``added_mass``,
+        ``radiation_damping`` (omega, influenced_dof, radiating_dof), float, and
+        ``Froude_Krylov_force``, ``diffraction_force``, ``excitation_force``,
+        ``haskind_excitation_force`` (omega, wave_direction, influenced_dof), complex. Every
+        entry has ``units`` and ``long_name`` attributes; global attributes hold the number of
+        panels, the solver settings (prefixed ``solver_``), the package version, the time
+        convention and the length scale.
+
+    Raises
+    ------
+    ValueError
+        If the arrays of ``raw`` do not have consistent shapes or ``length_scale`` is not positive.
+    """
+    if not (np.isfinite(length_scale) and length_scale > 0.0):
+        raise ValueError(f"length_scale = {length_scale} m must be positive and finite")
+    omega, beta = _check_shapes(raw)
+    g = float(raw.g)
+    depth = float(raw.water_depth)
+    k = np.asarray(wavenumber(omega, depth, g), dtype=np.float64).reshape(-1)
+    with np.errstate(divide="ignore"):
+        period = 2.0 * np.pi / omega
+        wavelength = 2.0 * np.pi / k
+    with np.errstate(over="ignore"):
+        nu = omega * omega * float(length_scale) / g
+    dofs = np.array([str(d) for d in raw.dofs], dtype=str)
+
+    coords: dict[str, Any] = {
+        "omega": ("omega", omega, _attrs("omega")),
+        "period": ("omega", period, _attrs("period")),
+        "wavenumber": ("omega", k, _attrs("wavenumber")),
+        "wavelength": ("omega", wavelength, _attrs("wavelength")),
+        "nu": ("omega", nu, _attrs("nu")),
+        "wave_direction": ("wave_direction", beta, _attrs("wave_direction")),
+        "radiating_dof": ("radiating_dof", dofs, _attrs("radiating_dof")),
+        "influenced_dof": ("influenced_dof", dofs.copy(), _attrs("influenced_dof")),
+        "space_coordinate": ("space_coordinate", np.array(["x", "y", "z"], dtype=str), _attrs("space_coordinate")),
+        "g": ((), g, _attrs("g")),
+        "rho": ((), float(raw.rho), _attrs("rho")),
+        "water_depth": ((), depth, _attrs("water_depth")),
+        "rotation_center": ("space_coordinate", np.asarray(raw.rotation_center, dtype=np.float64),
+                            _attrs("rotation_center")),
+    }
+    mat = ("omega", "influenced_dof", "radiating_dof")
+    load = ("omega", "wave_direction", "influenced_dof")
+    fk = np.asarray(raw.froude_krylov_force, dtype=np.complex128)
+    diff = np.asarray(raw.diffraction_force, dtype=np.complex128)
+    data_vars: dict[str, Any] = {
+        "added_mass": (mat, np.asarray(raw.added_mass, dtype=np.float64), _attrs("added_mass")),
+        "radiation_damping": (mat, np.asarray(raw.radiation_damping, dtype=np.float64),
+                              _attrs("radiation_damping")),
+        "Froude_Krylov_force": (load, fk, _attrs("Froude_Krylov_force")),
+        "diffraction_force": (load, diff, _attrs("diffraction_force")),
+        "excitation_force": (load, fk + diff, _attrs("excitation_force")),
+        "haskind_excitation_force": (load, np.asarray(raw.haskind_excitation_force, dtype=np.complex128),
+                                     _attrs("haskind_excitation_force")),
+    }
+    attrs: dict[str, Any] = {
+        "nb_panels": int(raw.nb_panels),
+        "length_scale": float(length_scale),
+        "convention": "exp(-i omega t)",
+        "software": "wavebody",
+        "wavebody_version": str(wavebody.__version__),
+    }
+    attrs.update(netcdf_safe_attrs(dict(raw.settings), prefix="solver_"))
+    ds = xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
+    logger.debug("built dataset: %d frequencies, %d directions, %d dofs", omega.size, beta.size, dofs.size)
+    return ds

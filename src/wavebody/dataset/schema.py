@@ -1,0 +1,176 @@
+"""The one table of the output dataset's coordinates and variables, and a validator.
+
+Names, dimensions and units follow Capytaine 3's datasets (DESIGN.md section 3) so that tools
+built on them read ours. Every coordinate and variable wavebody writes is listed in
+:data:`SCHEMA`; a new output is added here first, and :func:`validate_dataset` then accepts it.
+
+Example
+-------
+>>> from wavebody.dataset.schema import schema_entry
+>>> e = schema_entry("excitation_force")
+>>> e.dims, e.dtype, e.units
+(('omega', 'wave_direction', 'influenced_dof'), 'complex', 'N/m or N m/m')
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import xarray as xr
+
+from wavebody.errors import WavebodyError
+
+Kind = Literal["coordinate", "variable"]
+DType = Literal["float", "complex", "str", "bool", "int"]
+
+
+@dataclass(frozen=True)
+class SchemaEntry:
+    """One coordinate or data variable of the output dataset.
+
+    Attributes
+    ----------
+    name : str
+        Name in the dataset (Capytaine-compatible).
+    dims : tuple of str
+        Dimensions, in order.
+    units : str
+        The ``units`` attribute ("1" for dimensionless, "" for labels).
+    long_name : str
+        The ``long_name`` attribute.
+    kind : {"coordinate", "variable"}
+        Whether it is a coordinate or a data variable.
+    dtype : {"float", "complex", "str", "bool", "int"}
+        The kind of values.
+    required : bool
+        Whether every dataset built by :func:`~wavebody.dataset.builder.build_dataset` has it.
+    """
+
+    name: str
+    dims: tuple[str, ...]
+    units: str
+    long_name: str
+    kind: Kind
+    dtype: DType
+    required: bool = True
+
+
+_O = ("omega",)
+_MAT = ("omega", "influenced_dof", "radiating_dof")
+_LOAD = ("omega", "wave_direction", "influenced_dof")
+_MOTION = ("omega", "wave_direction", "radiating_dof")
+_STATIC = ("influenced_dof", "radiating_dof")
+_XYZ = ("space_coordinate",)
+
+SCHEMA: tuple[SchemaEntry, ...] = (
+    # ---------------------------------------------------------------- coordinates
+    SchemaEntry("omega", _O, "rad/s", "Angular frequency", "coordinate", "float"),
+    SchemaEntry("period", _O, "s", "Wave period", "coordinate", "float"),
+    SchemaEntry("wavenumber", _O, "rad/m", "Angular wavenumber", "coordinate", "float"),
+    SchemaEntry("wavelength", _O, "m", "Wave length", "coordinate", "float"),
+    SchemaEntry("nu", _O, "1", "Dimensionless frequency omega^2 a / g (Garrison)", "coordinate", "float"),
+    SchemaEntry("wave_direction", ("wave_direction",), "rad", "Direction the waves travel to, from +x towards +y",
+                "coordinate", "float"),
+    SchemaEntry("radiating_dof", ("radiating_dof",), "", "Radiating degree of freedom", "coordinate", "str"),
+    SchemaEntry("influenced_dof", ("influenced_dof",), "", "Influenced degree of freedom", "coordinate", "str"),
+    SchemaEntry("space_coordinate", _XYZ, "", "Cartesian coordinate", "coordinate", "str"),
+    SchemaEntry("g", (), "m/s^2", "Acceleration of gravity", "coordinate", "float"),
+    SchemaEntry("rho", (), "kg/m^3", "Water density", "coordinate", "float"),
+    SchemaEntry("water_depth", (), "m", "Water depth", "coordinate", "float"),
+    SchemaEntry("rotation_center", _XYZ, "m", "Centre of the rotations and moments", "coordinate", "float"),
+    SchemaEntry("center_of_mass", _XYZ, "m", "Centre of mass", "coordinate", "float", required=False),
+    # ---------------------------------------------------------------- hydrodynamic coefficients
+    SchemaEntry("added_mass", _MAT, "kg, kg m or kg m^2", "Added mass", "variable", "float"),
+    SchemaEntry("radiation_damping", _MAT, "kg/s, kg m/s or kg m^2/s", "Radiation damping", "variable", "float"),
+    SchemaEntry("Froude_Krylov_force", _LOAD, "N/m or N m/m", "Froude-Krylov force", "variable", "complex"),
+    SchemaEntry("diffraction_force", _LOAD, "N/m or N m/m", "Diffraction force", "variable", "complex"),
+    SchemaEntry("excitation_force", _LOAD, "N/m or N m/m", "Excitation force", "variable", "complex"),
+    SchemaEntry("haskind_excitation_force", _LOAD, "N/m or N m/m", "Excitation force from Haskind's relation",
+                "variable", "complex"),
+    # ---------------------------------------------------------------- hydrostatics and motion
+    SchemaEntry("hydrostatic_stiffness", _STATIC, "N/m, N or N m", "Hydrostatic stiffness", "variable", "float",
+                required=False),
+    SchemaEntry("inertia_matrix", _STATIC, "kg, kg m or kg m^2", "Rigid-body inertia matrix", "variable", "float",
+                required=False),
+    SchemaEntry("center_of_buoyancy", _XYZ, "m", "Centre of buoyancy", "variable", "float", required=False),
+    SchemaEntry("disp_mass", (), "kg", "Displaced mass", "variable", "float", required=False),
+    SchemaEntry("draught", (), "m", "Depth of the lowest wetted point below z = 0", "variable", "float",
+                required=False),
+    SchemaEntry("rao", _MOTION, "m/m or rad/m", "Response amplitude operator", "variable", "complex",
+                required=False),
+    # ---------------------------------------------------------------- validity diagnostics
+    SchemaEntry("validity_flag", _O, "", "True where a check fails or an irregular frequency is near",
+                "variable", "bool", required=False),
+)
+
+
+def schema_entry(name: str) -> SchemaEntry:
+    """The :class:`SchemaEntry` called ``name``.
+
+    Raises
+    ------
+    KeyError
+        If no entry has that name.
+    """
+    for entry in SCHEMA:
+        if entry.name == name:
+            return entry
+    raise KeyError(f"no dataset entry named {name!r}")
+
+
+def _dtype_matches(values: np.ndarray, dtype: DType) -> bool:
+    kind = values.dtype.kind
+    if dtype == "float":
+        return kind == "f"
+    if dtype == "complex":
+        return kind == "c"
+    if dtype == "str":
+        return kind in "UO" and all(isinstance(v, str) for v in values.ravel().tolist())
+    if dtype == "bool":
+        return kind == "b"
+    return kind in "iu"
+
+
+def validate_dataset(ds: xr.Dataset) -> None:
+    """Check a dataset's names, dimensions and value types against :data:`SCHEMA`.
+
+    Every required entry must be present; every coordinate and variable must be in the schema, as
+    a coordinate or a variable as listed, with the listed dimensions and kind of values, and carry
+    ``units`` and ``long_name`` attributes. The dimension ``complex`` of the on-disk encoding is
+    not accepted: read files with :func:`wavebody.io.netcdf.read_results`.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        An in-memory results dataset.
+
+    Raises
+    ------
+    WavebodyError
+        Listing every problem found.
+    """
+    problems: list[str] = []
+    for entry in SCHEMA:
+        if entry.required and entry.name not in ds.variables:
+            problems.append(f"missing {entry.kind} '{entry.name}'")
+    known = {e.name: e for e in SCHEMA}
+    for name, var in ds.variables.items():
+        name = str(name)
+        entry = known.get(name)
+        if entry is None:
+            problems.append(f"unknown {'coordinate' if name in ds.coords else 'variable'} '{name}'")
+            continue
+        is_coord = name in ds.coords
+        if is_coord != (entry.kind == "coordinate"):
+            problems.append(f"'{name}' must be a {entry.kind}, not a {'coordinate' if is_coord else 'variable'}")
+        if tuple(var.dims) != entry.dims:
+            problems.append(f"'{name}' has dims {tuple(var.dims)}, expected {entry.dims}")
+        if not _dtype_matches(np.asarray(var.values), entry.dtype):
+            problems.append(f"'{name}' has values of type {var.dtype}, expected {entry.dtype}")
+        for attr in ("units", "long_name"):
+            if attr not in var.attrs:
+                problems.append(f"'{name}' has no '{attr}' attribute")
+    if problems:
+        raise WavebodyError("invalid results dataset: " + "; ".join(problems))

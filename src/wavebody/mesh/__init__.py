@@ -1,0 +1,5 @@
+"""Panel meshes: the frozen :class:`Mesh`, clipping at the free surface and built-in shapes."""
+
+from wavebody.mesh.mesh import Mesh
+
+__all__ = ["Mesh"]

@@ -1,0 +1,486 @@
+"""Built-in hull shapes: sphere, vertical cylinder and box.
+
+Each function returns the **immersed** part of the body (below the mean free surface z = 0) as a
+:class:`~wavebody.mesh.mesh.Mesh` with normals pointing out of the body into the fluid. The
+``panels`` argument is the approximate number of panels wanted on that immersed surface (the
+generator picks grid sizes whose panel count is closest to it; within about 15 % for
+``panels >= 100``). When a body pierces the surface the grid is built so that a grid line lies
+exactly on z = 0, so cutting it (:func:`~wavebody.mesh.clipping.clip_below`) leaves no slivers and
+the waterline vertices are exactly at z = 0.
+
+The grids are symmetric about the vertical planes x = x_c and y = y_c through the body's centre
+(azimuthal counts are multiples of 4), so a body centred on the z axis has x = 0 and y = 0 as
+mirror planes.
+
+Clustering
+----------
+With ``clustering=True`` the nodes along a grid direction of length L ending at a sharp edge or
+at the waterline follow, with t = i / n the uniform parameter and beta = 0.7,
+
+- both ends packed: s(t) = (1 - beta) t + beta (1 - cos(pi t)) / 2,
+- one end packed (t = 1): s(t) = (1 - beta) t + beta sin(pi t / 2),
+
+so the panels at a packed end are (1 - beta) = 0.3 times the uniform size and those in the
+middle of a doubly packed direction about 1.4 times it. Directions with no edge (the sphere's
+azimuth and, when fully submerged, its latitude) stay uniform.
+
+Example
+-------
+>>> from wavebody.mesh.shapes import sphere
+>>> hull = sphere(radius=1.0, center=(0.0, 0.0, 0.0), panels=2000)  # a floating hemisphere
+>>> bool(abs(hull.volume - 2.0 / 3.0 * 3.141592653589793) < 0.01)
+True
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from wavebody.errors import CaseError
+from wavebody.mesh.clipping import clip_below
+from wavebody.mesh.mesh import Mesh
+
+__all__ = ["sphere", "vertical_cylinder", "box"]
+
+MIN_PANELS = 20
+"""Smallest ``panels`` accepted by the shape generators."""
+
+_BETA = 0.7  # weight of the cosine law in the clustered spacing
+_CORE = 0.5  # half-side of the square core of a disk, as a fraction of the radius
+
+
+# ====================================================================== public shapes
+def sphere(
+    radius: float = 1.0,
+    center: Sequence[float] = (0.0, 0.0, 0.0),
+    panels: int = 1000,
+    clustering: bool = False,
+) -> Mesh:
+    """The immersed part of a sphere, meshed with latitude-longitude panels.
+
+    The polar angle from the bottom pole and the azimuth are divided uniformly (the latitude
+    clustered toward the waterline if ``clustering``); the panels touching a pole are triangles.
+    The azimuthal count is a multiple of 4 and about ``2 pi sin(theta_w) / dtheta``, with theta_w
+    the widest immersed latitude (pi / 2 when the equator is wet), so that the widest panels are
+    about square. When the sphere pierces the surface a latitude line lies on z = 0.
+
+    Parameters
+    ----------
+    radius : float
+        Radius in metres, > 0.
+    center : sequence of 3 floats
+        Centre in metres. A centre with z >= radius leaves nothing wet and is an error.
+    panels : int
+        Approximate number of panels on the immersed surface, >= 20.
+    clustering : bool
+        Pack the latitude lines toward the waterline (no effect on a submerged sphere).
+
+    Returns
+    -------
+    Mesh
+        The wetted surface, named ``"sphere"``.
+
+    Raises
+    ------
+    CaseError
+        On a non-positive radius, a bad centre, too few panels or a sphere entirely above water.
+    """
+    a = _positive("radius", radius)
+    c = _point("center", center)
+    n_target = _panel_count(panels)
+    clustering = _flag("clustering", clustering)
+    if c[2] - a >= 0.0:
+        raise CaseError(f"sphere: the sphere (center z = {c[2]} m, radius = {a} m) is entirely above z = 0")
+
+    submerged = c[2] + a <= 0.0
+    theta_max = math.pi if submerged else math.acos(min(1.0, max(-1.0, c[2] / a)))
+    widest = 1.0 if theta_max >= 0.5 * math.pi else math.sin(theta_max)
+
+    def grid(h: float) -> tuple[int, int]:
+        n_lat = max(2, round(a * theta_max / h))
+        n_lon = 4 * max(2, round(2.0 * math.pi * a * widest / (4.0 * h)))
+        return n_lat, n_lon
+
+    def count(g: tuple[int, int]) -> int:
+        return g[0] * g[1]
+
+    area = 2.0 * math.pi * a * a * (1.0 - math.cos(theta_max))
+    n_lat, n_lon = _best_grid(grid, count, area, n_target)
+
+    t = _spacing(n_lat, start=False, end=clustering and not submerged)
+    theta = theta_max * t
+    phi = 2.0 * math.pi * np.arange(n_lon + 1) / n_lon
+    sin_t, cos_t = np.sin(theta), np.cos(theta)
+    sin_t[0], cos_t[0] = 0.0, 1.0
+    if submerged:
+        sin_t[-1], cos_t[-1] = 0.0, -1.0
+    cos_p, sin_p = np.cos(phi), np.sin(phi)
+    cos_p[-1], sin_p[-1] = cos_p[0], sin_p[0]
+    # grid indexed [azimuth, latitude]: d/dphi x d/dtheta points outward
+    pts = np.empty((n_lon + 1, n_lat + 1, 3))
+    pts[..., 0] = c[0] + a * cos_p[:, None] * sin_t[None, :]
+    pts[..., 1] = c[1] + a * sin_p[:, None] * sin_t[None, :]
+    pts[..., 2] = c[2] - a * cos_t[None, :] * np.ones((n_lon + 1, 1))
+    if not submerged:
+        pts[:, -1, 2] = 0.0  # the waterline latitude, exactly on the free surface
+    return _finish([_grid_panels(pts)], name="sphere", pierces=not submerged)
+
+
+def vertical_cylinder(
+    radius: float,
+    *,
+    center: Sequence[float] | None = None,
+    length: float | None = None,
+    draft: float | None = None,
+    panels: int = 1000,
+    bottom: bool = True,
+    clustering: bool = False,
+) -> Mesh:
+    """The immersed part of an upright circular cylinder (axis along z).
+
+    Give either ``length`` (with ``center`` the geometric centre, default the origin) or
+    ``draft`` (the cylinder floats from z = -draft to the surface; ``center``, if given, sets the
+    axis position x, y and may have a third component only if it equals -draft / 2). The side is
+    an n_theta x n_z grid of quadrilaterals, with a node row at z = 0 when the cylinder pierces
+    the surface. The bottom (and, for a submerged cylinder, the top) is a disk made of a square
+    core of quadrilaterals surrounded by rings that blend the square into the circle; its rim
+    nodes are those of the side. n_theta is a multiple of 4.
+
+    Parameters
+    ----------
+    radius : float
+        Radius in metres, > 0.
+    center : sequence of 2 or 3 floats, optional
+        Geometric centre (with ``length``) or axis position (with ``draft``), metres.
+    length : float, optional
+        Overall length in metres, > 0.
+    draft : float, optional
+        Immersed depth in metres, > 0, of a cylinder floating upright with its top above water.
+    panels : int
+        Approximate number of panels on the immersed surface, >= 20.
+    bottom : bool
+        Include the bottom disk. ``False`` gives an open column, e.g. one standing on the sea bed.
+    clustering : bool
+        Pack the axial divisions toward the bottom corner (if ``bottom``) and the waterline or top
+        corner, and the disk rings toward the rim.
+
+    Returns
+    -------
+    Mesh
+        The wetted surface, named ``"vertical_cylinder"``.
+
+    Raises
+    ------
+    CaseError
+        On bad sizes, both or neither of ``length`` and ``draft``, too few panels, or a cylinder
+        entirely above water.
+    """
+    a = _positive("radius", radius)
+    n_target = _panel_count(panels)
+    bottom = _flag("bottom", bottom)
+    clustering = _flag("clustering", clustering)
+    if (length is None) == (draft is None):
+        raise CaseError(
+            "vertical_cylinder: give exactly one of 'length' (with 'center') and 'draft', "
+            f"got length = {length!r}, draft = {draft!r}"
+        )
+    if draft is not None:
+        t_draft = _positive("draft", draft)
+        x, y = 0.0, 0.0
+        if center is not None:
+            cc = _point("center", center, sizes=(2, 3))
+            x, y = cc[0], cc[1]
+            if len(cc) == 3 and not math.isclose(cc[2], -0.5 * t_draft, rel_tol=1e-9, abs_tol=1e-12):
+                raise CaseError(
+                    f"vertical_cylinder: with draft = {t_draft} m the center z must be -draft/2 = "
+                    f"{-0.5 * t_draft} m (or be left out), got center = {list(cc)}"
+                )
+        z_bot, z_top, pierces = -t_draft, 0.0, True
+    else:
+        total = _positive("length", length)
+        cc = _point("center", (0.0, 0.0, 0.0) if center is None else center)
+        x, y = cc[0], cc[1]
+        z_bot, z_top = cc[2] - 0.5 * total, cc[2] + 0.5 * total
+        if z_bot >= 0.0:
+            raise CaseError(
+                f"vertical_cylinder: the cylinder (center z = {cc[2]} m, length = {total} m) is entirely above z = 0"
+            )
+        pierces = z_top >= 0.0
+        z_top = min(z_top, 0.0)
+    height = z_top - z_bot
+    top = not pierces
+
+    def grid(h: float) -> tuple[int, int, int]:
+        m = max(2, round(2.0 * math.pi * a / (4.0 * h)))
+        n_z = max(1, round(height / h))
+        n_r = max(1, round(0.5 * (1.0 - _CORE + 1.0 - _CORE * math.sqrt(2.0)) * a / h))
+        return m, n_z, n_r
+
+    def count(g: tuple[int, int, int]) -> int:
+        m, n_z, n_r = g
+        disk = m * m + 4 * m * n_r
+        return 4 * m * n_z + disk * (int(bottom) + int(top))
+
+    area = 2.0 * math.pi * a * height + math.pi * a * a * (int(bottom) + int(top))
+    m, n_z, n_r = _best_grid(grid, count, area, n_target)
+    n_theta = 4 * m
+
+    ring_x, ring_y = _circle(n_theta)
+    zs = z_bot + height * _spacing(n_z, start=clustering and bottom, end=clustering)
+    zs[0], zs[-1] = z_bot, z_top
+    side = np.empty((n_theta + 1, n_z + 1, 3))  # [azimuth, z]: d/dtheta x d/dz points outward
+    side[..., 0] = x + a * ring_x[:, None]
+    side[..., 1] = y + a * ring_y[:, None]
+    side[..., 2] = zs[None, :]
+    parts = [_grid_panels(side)]
+    if bottom:
+        parts.append(_flip(_disk(a, m, n_r, (x, y, z_bot), clustering)))
+    if top:
+        parts.append(_disk(a, m, n_r, (x, y, z_top), clustering))
+    return _finish(parts, name="vertical_cylinder", pierces=pierces)
+
+
+def box(
+    size: Sequence[float] = (1.0, 1.0, 1.0),
+    center: Sequence[float] = (0.0, 0.0, 0.0),
+    panels: int = 1000,
+    clustering: bool = False,
+) -> Mesh:
+    """The immersed part of a rectangular box with edges along the axes.
+
+    Every face is a structured grid of quadrilaterals; faces share their edge nodes. When the box
+    pierces the surface the vertical faces have a node row at z = 0 and the (dry) top is left out.
+
+    Parameters
+    ----------
+    size : sequence of 3 floats
+        Lengths (lx, ly, lz) along x, y and z in metres, each > 0.
+    center : sequence of 3 floats
+        Centre in metres.
+    panels : int
+        Approximate number of panels on the immersed surface, >= 20.
+    clustering : bool
+        Pack the divisions toward the box edges and the waterline.
+
+    Returns
+    -------
+    Mesh
+        The wetted surface, named ``"box"``.
+
+    Raises
+    ------
+    CaseError
+        On bad sizes or centre, too few panels, or a box entirely above water.
+    """
+    lx, ly, lz = _point("size", size)
+    for name, value in zip(("size[0] (lx)", "size[1] (ly)", "size[2] (lz)"), (lx, ly, lz)):
+        if not value > 0.0:
+            raise CaseError(f"box: {name} must be > 0 m, got {value}")
+    c = _point("center", center)
+    n_target = _panel_count(panels)
+    clustering = _flag("clustering", clustering)
+    z_bot, z_top = c[2] - 0.5 * lz, c[2] + 0.5 * lz
+    if z_bot >= 0.0:
+        raise CaseError(f"box: the box (center z = {c[2]} m, lz = {lz} m) is entirely above z = 0")
+    pierces = z_top >= 0.0
+    z_top = min(z_top, 0.0)
+    height = z_top - z_bot
+    top = not pierces
+
+    def grid(h: float) -> tuple[int, int, int]:
+        return max(1, round(lx / h)), max(1, round(ly / h)), max(1, round(height / h))
+
+    def count(g: tuple[int, int, int]) -> int:
+        nx, ny, nz = g
+        return nx * ny * (1 + int(top)) + 2 * nz * (nx + ny)
+
+    area = lx * ly * (1 + int(top)) + 2.0 * height * (lx + ly)
+    nx, ny, nz = _best_grid(grid, count, area, n_target)
+    xs = c[0] - 0.5 * lx + lx * _spacing(nx, start=clustering, end=clustering)
+    ys = c[1] - 0.5 * ly + ly * _spacing(ny, start=clustering, end=clustering)
+    zs = z_bot + height * _spacing(nz, start=clustering, end=clustering)
+    zs[0], zs[-1] = z_bot, z_top
+    x0, x1, y0, y1 = xs[0], xs[-1], ys[0], ys[-1]
+
+    def face(u: np.ndarray, v: np.ndarray, build: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> np.ndarray:
+        uu, vv = np.meshgrid(u, v, indexing="ij")
+        return _grid_panels(build(uu, vv))
+
+    def stack(*cols: np.ndarray | float) -> np.ndarray:
+        shape = next(np.shape(col) for col in cols if np.ndim(col))
+        return np.stack([np.broadcast_to(col, shape) for col in cols], axis=-1)
+
+    # each face parametrised (u, v) so that d/du x d/dv points out of the box
+    parts = [
+        face(ys, xs, lambda u, v: stack(v, u, z_bot)),  # bottom, -z
+        face(ys, zs, lambda u, v: stack(x1, u, v)),  # +x
+        face(zs, ys, lambda u, v: stack(x0, v, u)),  # -x
+        face(zs, xs, lambda u, v: stack(v, y1, u)),  # +y
+        face(xs, zs, lambda u, v: stack(u, y0, v)),  # -y
+    ]
+    if top:
+        parts.append(face(xs, ys, lambda u, v: stack(u, v, z_top)))  # +z
+    return _finish(parts, name="box", pierces=pierces)
+
+
+# ====================================================================== grid helpers
+def _spacing(n: int, *, start: bool, end: bool) -> np.ndarray:
+    """n + 1 nodes from 0 to 1, uniform or packed toward the flagged ends (see module notes)."""
+    t = np.linspace(0.0, 1.0, n + 1)
+    if start and end:
+        s = (1.0 - _BETA) * t + _BETA * 0.5 * (1.0 - np.cos(np.pi * t))
+    elif end:
+        s = (1.0 - _BETA) * t + _BETA * np.sin(0.5 * np.pi * t)
+    elif start:
+        s = (1.0 - _BETA) * t + _BETA * (1.0 - np.cos(0.5 * np.pi * t))
+    else:
+        s = t
+    s[0], s[-1] = 0.0, 1.0
+    return s
+
+
+def _circle(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of n + 1 angles pi/4 + 2 pi k / n (the last equal to the first), n % 4 == 0.
+
+    Starting at 45 degrees puts the nodes symmetrically about both axes and lines them up with
+    the corners of a disk's square core.
+    """
+    ang = 0.25 * np.pi + 2.0 * np.pi * np.arange(n + 1) / n
+    cx, cy = np.cos(ang), np.sin(ang)
+    cx[-1], cy[-1] = cx[0], cy[0]
+    # make the mirror images exact, so that vertices on either side of x = 0 and y = 0 match
+    k = np.arange(n + 1)
+    mirror_x = (n // 2 - 1 - k) % n  # angle pi - angle: index of the x-mirror node
+    cx = np.where(k < n // 4, cx, cx)  # (kept for clarity; exactness handled below)
+    half = n // 2
+    for i in range(n // 4):
+        j = mirror_x[i]
+        cx[j], cy[j] = -cx[i], cy[i]
+    for i in range(half):
+        cx[i + half], cy[i + half] = -cx[i], -cy[i]
+    cx[-1], cy[-1] = cx[0], cy[0]
+    return cx, cy
+
+
+def _disk(a: float, m: int, n_r: int, center: tuple[float, float, float], clustering: bool) -> np.ndarray:
+    """Panels (n, 4, 3) of a horizontal disk with normal +z: a square core plus blending rings.
+
+    The core is an m x m grid on the square of half-side ``_CORE * a`` (corners at 45 degrees);
+    the n_r rings blend its 4 m boundary nodes linearly into the rim nodes of :func:`_circle`.
+    """
+    x, y, z = center
+    b = _CORE * a
+    # core: d/dx x d/dy = +z
+    g = b * (2.0 * np.arange(m + 1) / m - 1.0)
+    gx, gy = np.meshgrid(g, g, indexing="ij")
+    core = np.stack([x + gx, y + gy, np.full_like(gx, z)], axis=-1)
+    # square boundary, counter-clockwise from the corner (b, b), 4 m + 1 nodes
+    corners = np.array([[b, b], [-b, b], [-b, -b], [b, -b], [b, b]])
+    frac = np.arange(m) / m
+    square = np.concatenate(
+        [corners[j] + frac[:, None] * (corners[j + 1] - corners[j]) for j in range(4)] + [corners[4:5]]
+    )
+    rim_x, rim_y = _circle(4 * m)
+    rim = a * np.stack([rim_x, rim_y], axis=1)
+    s = _spacing(n_r, start=False, end=clustering)
+    ring_xy = (1.0 - s[:, None, None]) * square[None] + s[:, None, None] * rim[None]  # [ring, k, 2]
+    ring = np.empty((n_r + 1, 4 * m + 1, 3))  # [ring, azimuth]: d/ds x d/dk = +z
+    ring[..., 0] = x + ring_xy[..., 0]
+    ring[..., 1] = y + ring_xy[..., 1]
+    ring[..., 2] = z
+    return np.concatenate([_grid_panels(core), _grid_panels(ring)])
+
+
+def _grid_panels(points: np.ndarray) -> np.ndarray:
+    """Quadrilateral panels (n, 4, 3) of a structured grid ``points[i, j]`` of shape (nu+1, nv+1, 3).
+
+    Corners are ordered (i, j), (i+1, j), (i+1, j+1), (i, j+1), so the normal points along
+    d/du x d/dv. Panels with a collapsed edge (at a pole) become triangles in the repeated-last-
+    corner form; fully collapsed panels are dropped.
+    """
+    p = points
+    quads = np.stack([p[:-1, :-1], p[1:, :-1], p[1:, 1:], p[:-1, 1:]], axis=2).reshape(-1, 4, 3)
+    return _tidy(quads)
+
+
+def _flip(panels: np.ndarray) -> np.ndarray:
+    """Reverse the corner order (and so the normal) of panels (n, 4, 3)."""
+    return _tidy(panels[:, ::-1].copy())
+
+
+def _tidy(panels: np.ndarray) -> np.ndarray:
+    """Put panels with one repeated corner in triangle form (a, b, c, c); drop degenerate ones."""
+    same = np.all(panels == np.roll(panels, -1, axis=1), axis=2)  # same[:, k]: corner k == k+1
+    n_same = same.sum(axis=1)
+    out = panels[n_same == 0]
+    tri = panels[n_same == 1]
+    if len(tri):
+        k = np.argmax(same[n_same == 1], axis=1)
+        idx = (np.arange(4)[None, :] + k[:, None] - 2) % 4  # rotate so the pair sits at 2, 3
+        tri = np.take_along_axis(tri, idx[:, :, None], axis=1)
+        out = np.concatenate([out, tri])
+    return out
+
+
+def _finish(parts: list[np.ndarray], *, name: str, pierces: bool) -> Mesh:
+    """Assemble panel blocks into a merged mesh, cut at z = 0 when the body pierces it."""
+    mesh = Mesh.from_panels(np.concatenate(parts), name=name)
+    return clip_below(mesh, z=0.0) if pierces else mesh
+
+
+def _best_grid(grid, count, area: float, target: int):
+    """The grid (from ``grid(h)``) whose panel count is closest to ``target``.
+
+    Tries panel sizes h around sqrt(area / target); ties go to the finer grid.
+    """
+    h0 = math.sqrt(area / target)
+    best, best_err = None, math.inf
+    for f in np.geomspace(0.25, 4.0, 801):
+        g = grid(h0 * f)
+        err = abs(count(g) - target)
+        if err < best_err or (err == best_err and count(g) > count(best)):
+            best, best_err = g, err
+    return best
+
+
+# ====================================================================== validation
+def _positive(name: str, value) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise CaseError(f"'{name}' must be a positive number (metres), got {value!r}") from None
+    if isinstance(value, bool) or not (math.isfinite(v) and v > 0.0):
+        raise CaseError(f"'{name}' must be a positive finite number (metres), got {value!r}")
+    return v
+
+
+def _point(name: str, value, *, sizes: tuple[int, ...] = (3,)) -> tuple[float, ...]:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise CaseError(f"'{name}' must be a list of {' or '.join(map(str, sizes))} numbers, got {value!r}") from None
+    if arr.ndim != 1 or len(arr) not in sizes:
+        raise CaseError(f"'{name}' must be a list of {' or '.join(map(str, sizes))} numbers, got {value!r}")
+    if not np.all(np.isfinite(arr)):
+        raise CaseError(f"'{name}' must hold finite numbers, got {value!r}")
+    return tuple(float(v) for v in arr)
+
+
+def _panel_count(value) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        else:
+            raise CaseError(f"'panels' must be an integer >= {MIN_PANELS}, got {value!r}")
+    if value < MIN_PANELS:
+        raise CaseError(f"'panels' must be >= {MIN_PANELS}, got {value}")
+    return int(value)
+
+
+def _flag(name: str, value) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise CaseError(f"'{name}' must be true or false, got {value!r}")
+    return bool(value)

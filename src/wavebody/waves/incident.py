@@ -1,0 +1,55 @@
+"""Airy incident wave: velocity potential and its gradient, finite or infinite depth.
+
+Time factor exp(-i omega t); the elevation is Re[A exp(i (k x cos beta + k y sin beta - omega t))]
+with crest at the origin at t = 0, so for unit amplitude A = 1:
+
+    phi_I = -(i g / omega) Z(z) exp(i k (x cos beta + y sin beta)),
+    Z(z) = cosh k(z + h) / cosh kh  (finite depth),  exp(k z)  (deep water).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _depth_profile(k: float, z: np.ndarray, water_depth: float) -> tuple[np.ndarray, np.ndarray]:
+    """Z(z) and dZ/dz for wavenumber k (1/m); overflow-safe in deep and finite water."""
+    if np.isinf(water_depth) or k * water_depth > 40.0:
+        if np.isinf(water_depth):
+            e = np.exp(k * z)
+            return e, k * e
+        # cosh k(z+h)/cosh kh = (e^{kz} + e^{-k(z+2h)}) / (1 + e^{-2kh})
+        h = water_depth
+        d = 1.0 + np.exp(-2.0 * k * h)
+        return (np.exp(k * z) + np.exp(-k * (z + 2 * h))) / d, k * (np.exp(k * z) - np.exp(-k * (z + 2 * h))) / d
+    h = water_depth
+    return np.cosh(k * (z + h)) / np.cosh(k * h), k * np.sinh(k * (z + h)) / np.cosh(k * h)
+
+
+def incident_potential(points: np.ndarray, omega: float, k: float, beta: float, *, g: float,
+                       water_depth: float) -> np.ndarray:
+    """Incident potential phi_I (m^2/s per metre of amplitude) at ``points`` (..., 3).
+
+    Parameters
+    ----------
+    points : (..., 3) float array, metres.
+    omega, k : float
+        Angular frequency (rad/s) and wavenumber (rad/m) satisfying the dispersion relation.
+    beta : float
+        Direction of propagation (rad, from +x towards +y).
+    """
+    p = np.asarray(points, dtype=float)
+    zf, _ = _depth_profile(k, p[..., 2], water_depth)
+    phase = np.exp(1j * k * (p[..., 0] * np.cos(beta) + p[..., 1] * np.sin(beta)))
+    return -1j * g / omega * zf * phase
+
+
+def incident_gradient(points: np.ndarray, omega: float, k: float, beta: float, *, g: float,
+                      water_depth: float) -> np.ndarray:
+    """Gradient of phi_I (m/s per metre of amplitude) at ``points``; shape (..., 3), complex."""
+    p = np.asarray(points, dtype=float)
+    zf, dzf = _depth_profile(k, p[..., 2], water_depth)
+    cb, sb = np.cos(beta), np.sin(beta)
+    phase = np.exp(1j * k * (p[..., 0] * cb + p[..., 1] * sb))
+    amp = -1j * g / omega * phase
+    return np.stack([amp * zf * 1j * k * cb, amp * zf * 1j * k * sb, amp * dzf], axis=-1)
