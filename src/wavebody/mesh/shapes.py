@@ -34,6 +34,7 @@ True
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
 
@@ -99,26 +100,23 @@ def sphere(
     theta_max = math.pi if submerged else math.acos(min(1.0, max(-1.0, c[2] / a)))
     widest = 1.0 if theta_max >= 0.5 * math.pi else math.sin(theta_max)
 
-    def grid(h: float) -> tuple[int, int]:
-        n_lat = max(2, round(a * theta_max / h))
-        n_lon = 4 * max(2, round(2.0 * math.pi * a * widest / (4.0 * h)))
-        return n_lat, n_lon
+    def ideal(h: float) -> tuple[float, float]:  # latitude bands, azimuthal divisions / 4
+        return a * theta_max / h, 2.0 * math.pi * a * widest / (4.0 * h)
 
-    def count(g: tuple[int, int]) -> int:
-        return g[0] * g[1]
+    def count(g: tuple[int, ...]) -> int:
+        return 4 * g[0] * g[1]
 
     area = 2.0 * math.pi * a * a * (1.0 - math.cos(theta_max))
-    n_lat, n_lon = _best_grid(grid, count, area, n_target)
+    n_lat, quarter = _best_grid(ideal, (2, 2), count, area, n_target)
+    n_lon = 4 * quarter
 
     t = _spacing(n_lat, start=False, end=clustering and not submerged)
     theta = theta_max * t
-    phi = 2.0 * math.pi * np.arange(n_lon + 1) / n_lon
     sin_t, cos_t = np.sin(theta), np.cos(theta)
     sin_t[0], cos_t[0] = 0.0, 1.0
     if submerged:
         sin_t[-1], cos_t[-1] = 0.0, -1.0
-    cos_p, sin_p = np.cos(phi), np.sin(phi)
-    cos_p[-1], sin_p[-1] = cos_p[0], sin_p[0]
+    cos_p, sin_p = _circle(n_lon, offset=False)
     # grid indexed [azimuth, latitude]: d/dphi x d/dtheta points outward
     pts = np.empty((n_lon + 1, n_lat + 1, 3))
     pts[..., 0] = c[0] + a * cos_p[:, None] * sin_t[None, :]
@@ -213,19 +211,18 @@ def vertical_cylinder(
     height = z_top - z_bot
     top = not pierces
 
-    def grid(h: float) -> tuple[int, int, int]:
-        m = max(2, round(2.0 * math.pi * a / (4.0 * h)))
-        n_z = max(1, round(height / h))
-        n_r = max(1, round(0.5 * (1.0 - _CORE + 1.0 - _CORE * math.sqrt(2.0)) * a / h))
-        return m, n_z, n_r
+    gap = 0.5 * (1.0 - _CORE + 1.0 - _CORE * math.sqrt(2.0)) * a  # mean core-to-rim distance
 
-    def count(g: tuple[int, int, int]) -> int:
+    def ideal(h: float) -> tuple[float, float, float]:  # n_theta / 4, axial, radial divisions
+        return 2.0 * math.pi * a / (4.0 * h), height / h, gap / h
+
+    def count(g: tuple[int, ...]) -> int:
         m, n_z, n_r = g
         disk = m * m + 4 * m * n_r
         return 4 * m * n_z + disk * (int(bottom) + int(top))
 
     area = 2.0 * math.pi * a * height + math.pi * a * a * (int(bottom) + int(top))
-    m, n_z, n_r = _best_grid(grid, count, area, n_target)
+    m, n_z, n_r = _best_grid(ideal, (2, 1, 1), count, area, n_target)
     n_theta = 4 * m
 
     ring_x, ring_y = _circle(n_theta)
@@ -290,15 +287,15 @@ def box(
     height = z_top - z_bot
     top = not pierces
 
-    def grid(h: float) -> tuple[int, int, int]:
-        return max(1, round(lx / h)), max(1, round(ly / h)), max(1, round(height / h))
+    def ideal(h: float) -> tuple[float, float, float]:
+        return lx / h, ly / h, height / h
 
-    def count(g: tuple[int, int, int]) -> int:
+    def count(g: tuple[int, ...]) -> int:
         nx, ny, nz = g
         return nx * ny * (1 + int(top)) + 2 * nz * (nx + ny)
 
     area = lx * ly * (1 + int(top)) + 2.0 * height * (lx + ly)
-    nx, ny, nz = _best_grid(grid, count, area, n_target)
+    nx, ny, nz = _best_grid(ideal, (1, 1, 1), count, area, n_target)
     xs = c[0] - 0.5 * lx + lx * _spacing(nx, start=clustering, end=clustering)
     ys = c[1] - 0.5 * ly + ly * _spacing(ny, start=clustering, end=clustering)
     zs = z_bot + height * _spacing(nz, start=clustering, end=clustering)
@@ -342,27 +339,22 @@ def _spacing(n: int, *, start: bool, end: bool) -> np.ndarray:
     return s
 
 
-def _circle(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """cos and sin of n + 1 angles pi/4 + 2 pi k / n (the last equal to the first), n % 4 == 0.
+def _circle(n: int, *, offset: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of the n + 1 azimuths phi_k = phi_0 + 2 pi k / n, k = 0..n, for n % 4 == 0.
 
-    Starting at 45 degrees puts the nodes symmetrically about both axes and lines them up with
-    the corners of a disk's square core.
+    phi_0 is pi / 4 when ``offset`` (lining the nodes up with the corners of a disk's square core)
+    and 0 otherwise; the last node repeats the first. The values are made exactly mirror-symmetric
+    about x = 0 and y = 0, so that mirrored vertices coincide to the last bit.
     """
-    ang = 0.25 * np.pi + 2.0 * np.pi * np.arange(n + 1) / n
+    shift = n // 4 if offset else 0  # phi_0 = shift * pi / n
+    k = np.arange(n)
+    ang = np.pi * (shift + 2 * k) / n
     cx, cy = np.cos(ang), np.sin(ang)
-    cx[-1], cy[-1] = cx[0], cy[0]
-    # make the mirror images exact, so that vertices on either side of x = 0 and y = 0 match
-    k = np.arange(n + 1)
-    mirror_x = (n // 2 - 1 - k) % n  # angle pi - angle: index of the x-mirror node
-    cx = np.where(k < n // 4, cx, cx)  # (kept for clarity; exactness handled below)
-    half = n // 2
-    for i in range(n // 4):
-        j = mirror_x[i]
-        cx[j], cy[j] = -cx[i], cy[i]
-    for i in range(half):
-        cx[i + half], cy[i + half] = -cx[i], -cy[i]
-    cx[-1], cy[-1] = cx[0], cy[0]
-    return cx, cy
+    mx = (n // 2 - shift - k) % n  # phi -> pi - phi
+    my = (-shift - k) % n  # phi -> -phi
+    cx, cy = 0.5 * (cx - cx[mx]), 0.5 * (cy + cy[mx])
+    cx, cy = 0.5 * (cx + cx[my]), 0.5 * (cy - cy[my])
+    return np.append(cx, cx[0]), np.append(cy, cy[0])
 
 
 def _disk(a: float, m: int, n_r: int, center: tuple[float, float, float], clustering: bool) -> np.ndarray:
@@ -431,18 +423,33 @@ def _finish(parts: list[np.ndarray], *, name: str, pierces: bool) -> Mesh:
     return clip_below(mesh, z=0.0) if pierces else mesh
 
 
-def _best_grid(grid, count, area: float, target: int):
-    """The grid (from ``grid(h)``) whose panel count is closest to ``target``.
+def _best_grid(
+    ideal: Callable[[float], tuple[float, ...]],
+    minimum: tuple[int, ...],
+    count: Callable[[tuple[int, ...]], int],
+    area: float,
+    target: int,
+) -> tuple[int, ...]:
+    """Integer grid divisions whose panel count is close to ``target`` with near-square panels.
 
-    Tries panel sizes h around sqrt(area / target); ties go to the finer grid.
+    For panel sizes h around sqrt(area / target) (metres), ``ideal(h)`` gives the real numbers of
+    divisions for square panels of size h; every floor / ceiling combination (at least
+    ``minimum``) is a candidate. Among the candidates within 4 % of ``target`` the one closest to
+    its ideal (smallest largest log ratio) wins; if there are none, the one closest to ``target``.
     """
     h0 = math.sqrt(area / target)
-    best, best_err = None, math.inf
-    for f in np.geomspace(0.25, 4.0, 801):
-        g = grid(h0 * f)
-        err = abs(count(g) - target)
-        if err < best_err or (err == best_err and count(g) > count(best)):
-            best, best_err = g, err
+    best: tuple[int, ...] | None = None
+    best_key = (math.inf, math.inf)
+    for f in np.geomspace(0.25, 4.0, 401):
+        want = ideal(h0 * f)
+        options = [sorted({max(lo, math.floor(w)), max(lo, math.ceil(w))}) for w, lo in zip(want, minimum)]
+        for g in itertools.product(*options):
+            err = abs(count(g) - target) / target
+            shape = max(abs(math.log(n / max(w, 1e-300))) for n, w in zip(g, want))
+            key = (0.0, shape) if err <= 0.04 else (err, shape)
+            if key < best_key:
+                best, best_key = tuple(g), key
+    assert best is not None
     return best
 
 

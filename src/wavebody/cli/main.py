@@ -1,0 +1,118 @@
+"""The ``wavebody`` command: ``wavebody run CASE.toml [-o DIR] [-q]``, ``wavebody demo [-o DIR]``.
+
+Bad input (any :class:`~wavebody.errors.WavebodyError`) gives a one-line message on stderr and
+exit code 2; Ctrl-C gives exit code 130.
+
+Example
+-------
+>>> from wavebody.cli.main import main
+>>> main(["--version"])  # doctest: +SKIP
+wavebody 0.1.0
+0
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+import warnings
+from collections.abc import Sequence
+
+import wavebody
+from wavebody.errors import WavebodyError
+
+EXIT_OK = 0
+EXIT_ERROR = 2
+EXIT_INTERRUPTED = 130
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="wavebody",
+        description="Linear wave-body interaction with a panel method (after Garrison).",
+    )
+    parser.add_argument("--version", action="version", version=f"wavebody {wavebody.__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    run = sub.add_parser("run", help="solve the case described by a TOML file",
+                         description="Solve the case described by a TOML case file and write DIR/results.nc.")
+    run.add_argument("case", metavar="CASE.toml", help="the case file")
+    run.add_argument("-o", "--output", metavar="DIR", default=None,
+                     help="output directory (overrides [output] directory of the case file)")
+    run.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no summary")
+    run.add_argument("-v", "--verbose", action="store_true", help="also print progress messages")
+
+    demo = sub.add_parser("demo", help="solve the floating hemisphere of Garrison's paper",
+                          description="Solve a floating hemisphere (radius 1 m, deep water, about 1000 panels, "
+                                      "15 frequencies nu = 0.1 to 3) and write DIR/results.nc.")
+    demo.add_argument("-o", "--output", metavar="DIR", default="demo_results",
+                      help="output directory (default: demo_results)")
+    demo.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no summary")
+    demo.add_argument("-v", "--verbose", action="store_true", help="also print progress messages")
+    return parser
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    print(f"wavebody: warning: {message}", file=sys.stderr)
+
+
+def _dispatch(args: argparse.Namespace) -> int:
+    from wavebody.cli.run import demo_case, run_case
+
+    if args.command == "run":
+        from wavebody.cli.case import load_case
+
+        case = load_case(args.case)
+        run_case(case, args.output, quiet=args.quiet)
+    else:
+        run_case(demo_case(args.output), args.output, quiet=args.quiet)
+    return EXIT_OK
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``wavebody`` console script.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments without the program name; ``sys.argv[1:]`` when None.
+
+    Returns
+    -------
+    int
+        0 on success, 2 on bad input or a failed computation (message on stderr), 130 when
+        interrupted.
+    """
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version, usage errors
+        code = exc.code
+        return code if isinstance(code, int) else (0 if code is None else EXIT_ERROR)
+
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("wavebody: %(message)s"))
+    package_logger = logging.getLogger("wavebody")
+    previous_level = package_logger.level
+    package_logger.addHandler(handler)
+    package_logger.setLevel(logging.INFO if args.verbose else logging.WARNING)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("default")
+            warnings.showwarning = _show_warning
+            return _dispatch(args)
+    except WavebodyError as exc:
+        print(f"wavebody: error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        print("wavebody: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        package_logger.removeHandler(handler)
+        package_logger.setLevel(previous_level)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

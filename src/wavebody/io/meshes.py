@@ -1,0 +1,127 @@
+"""Read and write panel meshes in any supported format, chosen from the file extension.
+
+========== ========================= ==============================
+extension  format (``format=`` name)  module
+========== ========================= ==============================
+``.gdf``   WAMIT (``"gdf"``)          :mod:`wavebody.io.gdf`
+``.dat``   Nemoh (``"nemoh"``)        :mod:`wavebody.io.nemoh_dat`
+``.pnl``   HAMS (``"pnl"``)           :mod:`wavebody.io.hams_pnl`
+========== ========================= ==============================
+
+``format=`` also accepts the aliases ``"wamit"``, ``"dat"``, ``"mar"`` and ``"hams"``.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+from wavebody.errors import MeshError, MeshReadError
+from wavebody.io import gdf, hams_pnl, nemoh_dat
+from wavebody.io.meshfile import MeshFile, _label
+from wavebody.mesh.mesh import Mesh
+
+__all__ = ["read_mesh", "write_mesh", "FORMATS", "EXTENSIONS"]
+
+#: Canonical format names and a description.
+FORMATS: dict[str, str] = {"gdf": "WAMIT .gdf", "nemoh": "Nemoh .dat", "pnl": "HAMS .pnl"}
+#: File extensions and the format they select.
+EXTENSIONS: dict[str, str] = {".gdf": "gdf", ".dat": "nemoh", ".pnl": "pnl"}
+_ALIASES = {"gdf": "gdf", "wamit": "gdf", "nemoh": "nemoh", "dat": "nemoh", "mar": "nemoh", "pnl": "pnl", "hams": "pnl"}
+_READERS = {"gdf": gdf.read, "nemoh": nemoh_dat.read, "pnl": hams_pnl.read}
+_WRITERS = {"gdf": gdf.write, "nemoh": nemoh_dat.write, "pnl": hams_pnl.write}
+_OPTIONS = {
+    "gdf": ("ulen", "gravity", "isx", "isy", "title"),
+    "nemoh": ("isym",),
+    "pnl": ("isx", "isy", "title"),
+}
+
+
+def _supported() -> str:
+    return ", ".join(f"{ext} ({FORMATS[fmt]})" for ext, fmt in EXTENSIONS.items())
+
+
+def _resolve(path: str | os.PathLike[str], format: str | None, error: type[Exception]) -> str:
+    """The canonical format name for a path and an optional explicit format."""
+    label = _label(path)
+    if format is not None:
+        key = str(format).lower().lstrip(".")
+        if key not in _ALIASES:
+            raise error(
+                f"{label}: unknown mesh format {format!r}; supported: {', '.join(sorted(_ALIASES))}"
+            )
+        return _ALIASES[key]
+    suffix = Path(label).suffix.lower()
+    if suffix not in EXTENSIONS:
+        shown = f"extension {suffix!r}" if suffix else "no extension"
+        raise error(
+            f"{label}: cannot tell the mesh format from {shown}; supported: {_supported()} "
+            f"(or pass format=...)"
+        )
+    return EXTENSIONS[suffix]
+
+
+def read_mesh(path: str | os.PathLike[str], *, format: str | None = None) -> MeshFile:
+    """Read a mesh file of any supported format.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to read.
+    format : str, optional
+        ``"gdf"``, ``"nemoh"`` or ``"pnl"`` (or an alias); by default chosen from the extension.
+
+    Returns
+    -------
+    MeshFile
+        The mesh, the symmetry planes declared by the file and its header values.
+
+    Raises
+    ------
+    MeshReadError
+        If the format is unknown (the message lists the supported ones), the file is missing or
+        unreadable, or its content is invalid (the message names the file and the line).
+    """
+    fmt = _resolve(path, format, MeshReadError)
+    return _READERS[fmt](path)
+
+
+def write_mesh(
+    path: str | os.PathLike[str],
+    mesh: Mesh | MeshFile,
+    *,
+    format: str | None = None,
+    **options: Any,
+) -> None:
+    """Write a mesh file of any supported format (atomically).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to write; replaced if it exists.
+    mesh : Mesh or MeshFile
+        The panels; a MeshFile also provides its symmetry planes (and, for the same format, its
+        header values) as defaults.
+    format : str, optional
+        ``"gdf"``, ``"nemoh"`` or ``"pnl"`` (or an alias); by default chosen from the extension.
+    **options
+        Passed to the format's writer: ``ulen``, ``gravity``, ``isx``, ``isy``, ``title`` for
+        GDF; ``isym`` for Nemoh; ``isx``, ``isy``, ``title`` for PNL.
+
+    Raises
+    ------
+    MeshError
+        If the format is unknown (the message lists the supported ones) or the mesh or options
+        cannot be written in that format.
+    OSError
+        If the file cannot be written.
+    """
+    fmt = _resolve(path, format, MeshError)
+    unknown = sorted(set(options) - set(_OPTIONS[fmt]))
+    if unknown:
+        raise MeshError(
+            f"{_label(path)}: option(s) {', '.join(unknown)} do not apply to {FORMATS[fmt]} files; "
+            f"allowed: {', '.join(_OPTIONS[fmt])}"
+        )
+    _WRITERS[fmt](path, mesh, **options)

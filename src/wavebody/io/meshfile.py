@@ -1,0 +1,288 @@
+"""The result of reading a mesh file, and helpers shared by the mesh readers and writers.
+
+Every reader of :mod:`wavebody.io` returns a :class:`MeshFile`: the panels as a frozen
+:class:`~wavebody.mesh.Mesh`, the symmetry planes declared by the file (the mesh then holds only
+the part of the body on the positive side of those planes) and the other header values.
+
+The private helpers below tokenise text with line numbers, turn tokens into numbers with error
+messages naming the file and the line, build a :class:`Mesh` with its panels checked, and write
+files atomically (a temporary file in the same folder, then :func:`os.replace`).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from wavebody.errors import MeshError, MeshReadError
+from wavebody.mesh.mesh import Mesh
+
+#: Symmetry planes a mesh file may declare: ``"yz"`` is the plane x = 0 (WAMIT ISX = 1) and
+#: ``"xz"`` the plane y = 0 (WAMIT ISY = 1, Nemoh isym = 1).
+SYMMETRY_PLANES: tuple[str, ...] = ("yz", "xz")
+
+# A Fortran-style real: digits with an optional point and exponent (E or D). ASCII digits only.
+_FLOAT_RE = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][+-]?\d+)?", re.ASCII)
+_INT_RE = re.compile(r"[+-]?\d{1,18}", re.ASCII)
+_NONFINITE = {"nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "+infinity", "-infinity"}
+
+
+@dataclass(frozen=True, eq=False)
+class MeshFile:
+    """A mesh read from (or to be written to) a file, with the file's symmetry and header values.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The panels stored in the file. With symmetry planes, only the part on the positive side of
+        the planes (x >= 0 for ``"yz"``, y >= 0 for ``"xz"``); see :meth:`full_mesh`.
+    symmetry : tuple of str
+        Symmetry planes among ``"yz"`` (x = 0, WAMIT/HAMS ISX) and ``"xz"`` (y = 0, WAMIT/HAMS
+        ISY, Nemoh isym).
+    metadata : dict
+        Format-specific header values, always with ``"format"`` (``"gdf"``, ``"nemoh"`` or
+        ``"pnl"``) and ``"path"`` when read from a file; GDF adds ``"title"``, ``"ulen"``,
+        ``"gravity"``, ``"isx"``, ``"isy"``; Nemoh adds ``"isym"``; PNL adds ``"title"``,
+        ``"isx"``, ``"isy"``.
+
+    Raises
+    ------
+    MeshError
+        If ``mesh`` is not a :class:`Mesh` or a symmetry plane is unknown or repeated.
+    """
+
+    mesh: Mesh
+    symmetry: tuple[str, ...] = ()
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.mesh, Mesh):
+            raise MeshError(f"MeshFile.mesh must be a Mesh, got {type(self.mesh).__name__}")
+        symmetry = (self.symmetry,) if isinstance(self.symmetry, str) else tuple(self.symmetry)
+        for plane in symmetry:
+            if plane not in SYMMETRY_PLANES:
+                raise MeshError(f"unknown symmetry plane {plane!r}; expected one of {list(SYMMETRY_PLANES)}")
+        if len(set(symmetry)) != len(symmetry):
+            raise MeshError(f"symmetry planes repeated: {list(symmetry)}")
+        object.__setattr__(self, "symmetry", symmetry)
+        object.__setattr__(self, "metadata", dict(self.metadata))
+
+    def full_mesh(self) -> Mesh:
+        """The whole body: the stored panels and their mirror images through each symmetry plane.
+
+        Vertices on the symmetry planes are merged (as by :meth:`Mesh.from_panels`), so the result
+        has its vertices renumbered. Without symmetry the stored mesh itself is returned.
+
+        Returns
+        -------
+        Mesh
+            The complete mesh, orientation kept (normals still point into the fluid).
+        """
+        if not self.symmetry:
+            return self.mesh
+        whole = self.mesh
+        for plane in self.symmetry:
+            whole = whole.joined(whole.mirrored(plane))
+        return Mesh.from_panels(np.asarray(whole.corners), name=self.mesh.name)
+
+    def __repr__(self) -> str:
+        return f"MeshFile(mesh={self.mesh!r}, symmetry={self.symmetry!r}, metadata={self.metadata!r})"
+
+
+# ---------------------------------------------------------------------------------------- reading
+def _label(path: str | os.PathLike[str]) -> str:
+    """The file name as used in error messages (the path as given by the caller)."""
+    return os.fspath(path) if not isinstance(path, bytes) else os.fsdecode(path)
+
+
+def _read_lines(path: str | os.PathLike[str]) -> list[str]:
+    """The lines of a text file (without end-of-line characters), or a MeshReadError.
+
+    The bytes are decoded as UTF-8, or Latin-1 when they are not valid UTF-8 (the numeric parts of
+    mesh files are ASCII; a stray byte then shows up as a non-numeric token with its line).
+    """
+    label = _label(path)
+    try:
+        data = Path(path).read_bytes()
+    except FileNotFoundError:
+        raise MeshReadError(f"{label}: no such file") from None
+    except IsADirectoryError:
+        raise MeshReadError(f"{label}: is a directory, not a mesh file") from None
+    except PermissionError:
+        raise MeshReadError(f"{label}: permission denied") from None
+    except OSError as exc:
+        raise MeshReadError(f"{label}: cannot be read ({exc.strerror or exc})") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        text = data.decode("latin-1")
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    return [line.rstrip("\r") for line in text.split("\n")]
+
+
+def _bad_number_message(token: str, what: str) -> str:
+    """Why ``token`` is not an acceptable ``what``."""
+    shown = token if len(token) <= 40 else token[:37] + "..."
+    if token.lower() in _NONFINITE:
+        return f"non-finite {what} {shown!r}"
+    return f"expected {what}, found {shown!r}"
+
+
+def _parse_float(token: str, where: str, what: str = "a number") -> float:
+    """A finite float from a token, or a MeshReadError prefixed by ``where`` ("file, line n")."""
+    if _FLOAT_RE.fullmatch(token):
+        value = float(token.replace("d", "e").replace("D", "e"))
+        if np.isfinite(value):
+            return value
+        raise MeshReadError(f"{where}: {what} {token!r} overflows (not a finite number)")
+    raise MeshReadError(f"{where}: {_bad_number_message(token, what)}")
+
+
+def _parse_int(token: str, where: str, what: str = "an integer") -> int:
+    """An integer from a token (ASCII digits, at most 18), or a MeshReadError."""
+    if _INT_RE.fullmatch(token):
+        return int(token)
+    raise MeshReadError(f"{where}: expected {what}, found {token[:40]!r}")
+
+
+def _tokens_with_lines(lines: list[str], start: int) -> tuple[list[str], np.ndarray]:
+    """All whitespace-separated tokens of ``lines[start:]`` and the 1-based line of each."""
+    tokens: list[str] = []
+    counts = []
+    for line in lines[start:]:
+        parts = line.split()
+        tokens.extend(parts)
+        counts.append(len(parts))
+    line_numbers = np.repeat(np.arange(start + 1, len(lines) + 1), counts)
+    return tokens, line_numbers
+
+
+def _floats(tokens: list[str], line_numbers: np.ndarray, label: str, describe) -> np.ndarray:
+    """Convert tokens to finite floats; ``describe(i)`` names token i in error messages."""
+    matches = list(map(_FLOAT_RE.fullmatch, tokens))
+    if not all(matches):
+        i = next(k for k, m in enumerate(matches) if m is None)
+        raise MeshReadError(f"{label}, line {line_numbers[i]}: {_bad_number_message(tokens[i], describe(i))}")
+    values = np.array([t.replace("d", "e").replace("D", "e") for t in tokens], dtype=np.float64)
+    bad = ~np.isfinite(values)
+    if np.any(bad):
+        i = int(np.flatnonzero(bad)[0])
+        raise MeshReadError(
+            f"{label}, line {line_numbers[i]}: {describe(i)} {tokens[i]!r} overflows (not a finite number)"
+        )
+    return values
+
+
+# ---------------------------------------------------------------------------------------- building
+def _canonical_faces(faces: np.ndarray) -> np.ndarray:
+    """Rotate panels with one repeated corner so that the repeat is last: ``(a, b, c, c)``.
+
+    A triangle written as ``(a, a, b, c)`` or ``(a, b, b, c)`` describes the same panel with the
+    same orientation; the rotation makes :attr:`Mesh.is_triangle` recognise it.
+    """
+    faces = np.asarray(faces, dtype=np.int64)
+    same = faces == np.roll(faces, -1, axis=1)  # same[:, k]: corner k equals corner k + 1 (cyclic)
+    rotate = (same.sum(axis=1) == 1) & ~same[:, 2]
+    if not np.any(rotate):
+        return faces
+    out = faces.copy()
+    k = np.argmax(same[rotate], axis=1)
+    shift = (k - 2) % 4
+    index = (np.arange(4)[None, :] + shift[:, None]) % 4
+    out[rotate] = np.take_along_axis(faces[rotate], index, axis=1)
+    return out
+
+
+def _build_mesh(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    *,
+    label: str,
+    name: str,
+    panel_lines: np.ndarray,
+) -> Mesh:
+    """A Mesh from parsed arrays, with degenerate panels reported by file line.
+
+    Parameters
+    ----------
+    vertices, faces : arrays
+        Coordinates (n, 3) and 0-based corner indices (m, 4), already range-checked.
+    label : str
+        The file name for messages.
+    name : str
+        The mesh name.
+    panel_lines : (m,) int array
+        The line on which each panel starts, for messages.
+    """
+    try:
+        mesh = Mesh(vertices, _canonical_faces(faces), name=name)
+    except MeshError as exc:
+        raise MeshReadError(f"{label}: {exc}") from exc
+    with np.errstate(all="ignore"):
+        areas = mesh.areas
+        size = mesh.radii
+        tiny = ~(areas > 1e-12 * size * size) | ~(size > 0.0)
+    if np.any(tiny):
+        i = int(np.flatnonzero(tiny)[0])
+        raise MeshReadError(
+            f"{label}, line {int(panel_lines[i])}: panel {i + 1} is degenerate (zero or non-finite "
+            f"area, corners {mesh.corners[i].tolist()})"
+        )
+    return mesh
+
+
+# ---------------------------------------------------------------------------------------- writing
+def _atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same folder and :func:`os.replace`.
+
+    Readers never see a half-written file, and a failed write leaves an existing file untouched.
+    The new file keeps the permissions of the file it replaces (0o644 for a new file).
+    """
+    target = Path(path)
+    folder = target.parent
+    try:
+        mode = target.stat().st_mode & 0o7777
+    except OSError:
+        mode = 0o644
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as handle:
+            handle.write(text)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.chmod(tmp, mode)
+        os.replace(tmp, target)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def _mesh_of(mesh: Mesh | MeshFile) -> Mesh:
+    """The Mesh to write, from a Mesh or a MeshFile."""
+    if isinstance(mesh, MeshFile):
+        return mesh.mesh
+    if isinstance(mesh, Mesh):
+        return mesh
+    raise MeshError(f"expected a Mesh or a MeshFile to write, got {type(mesh).__name__}")
+
+
+def _one_line(text: str) -> str:
+    """A title reduced to one line (no line breaks or control characters)."""
+    return " ".join(str(text).split())
+
+
+def _check_flag(value: int, name: str) -> int:
+    """A 0/1 symmetry flag, or MeshError."""
+    if value not in (0, 1):
+        raise MeshError(f"{name} must be 0 or 1, got {value!r}")
+    return int(value)

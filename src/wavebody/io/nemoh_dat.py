@@ -1,0 +1,186 @@
+"""Nemoh mesh files (``.dat``, the "mar" format read by Nemoh's solver and by Capytaine).
+
+Layout::
+
+    2 ISYM                 first integer conventionally 2; ISYM = 1: symmetric about y = 0,
+                           only the half y >= 0 is stored
+    1 x y z                vertex lines: number (1, 2, 3... in order) and coordinates
+    ...
+    0 0. 0. 0.             end of the vertices (a line starting with 0)
+    i1 i2 i3 i4            panel lines: 1-based vertex numbers; a triangle repeats a vertex
+    ...
+    0 0 0 0                end of the panels
+
+Vertex order is counter-clockwise seen from the fluid, as in :class:`~wavebody.mesh.Mesh`.
+Blank lines are skipped; anything after the final ``0 0 0 0`` line is ignored.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from wavebody.errors import MeshError, MeshReadError
+from wavebody.io.meshfile import (
+    MeshFile,
+    _atomic_write_text,
+    _build_mesh,
+    _check_flag,
+    _label,
+    _mesh_of,
+    _parse_float,
+    _parse_int,
+    _read_lines,
+)
+from wavebody.mesh.mesh import Mesh
+
+__all__ = ["read", "write"]
+
+
+def read(path: str | os.PathLike[str]) -> MeshFile:
+    """Read a Nemoh mesh ``.dat`` file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to read.
+
+    Returns
+    -------
+    MeshFile
+        The mesh (named after the file stem; vertices in file order), ``symmetry == ("xz",)`` when
+        ISYM = 1 (the mesh then holds the half y >= 0 only), and ``metadata`` with
+        ``format="nemoh"``, ``path`` and ``isym``.
+
+    Raises
+    ------
+    MeshReadError
+        If the file is missing or unreadable, the header is invalid, a vertex or panel line is
+        malformed, vertex numbers are out of order, a panel refers to a missing vertex, a value is
+        not a finite number, a panel is degenerate, or a terminating ``0`` line is missing. The
+        message names the file and the line.
+    """
+    label = _label(path)
+    lines = _read_lines(path)
+    header = lines[0].split() if lines else []
+    if len(header) < 2:
+        found = repr(lines[0].strip()) if header else "an empty line"
+        raise MeshReadError(f"{label}, line 1: expected the header '2 ISYM', found {found}")
+    _parse_int(header[0], f"{label}, line 1", "an integer (conventionally 2) in the header '2 ISYM'")
+    isym = _parse_int(header[1], f"{label}, line 1", "ISYM (0 or 1)")
+    if isym not in (0, 1):
+        raise MeshReadError(f"{label}, line 1: ISYM must be 0 or 1, found {isym}")
+
+    # ------------------------------------------------------------------ vertices
+    vertices: list[list[float]] = []
+    n = 1  # index of the next line to read (0-based), i.e. lines already read
+    while True:
+        if n >= len(lines):
+            raise MeshReadError(
+                f"{label}, line {len(lines)}: the file ends before the line '0 0. 0. 0.' that closes "
+                f"the vertex list (after {len(vertices)} vertices)"
+            )
+        parts = lines[n].split()
+        n += 1
+        if not parts:
+            continue
+        where = f"{label}, line {n}"
+        k = len(vertices) + 1
+        number = _parse_int(parts[0], where, f"the number of vertex {k} (or 0 to end the vertex list)")
+        if number == 0:
+            break
+        if len(parts) != 4:
+            raise MeshReadError(f"{where}: expected 'number x y z' for vertex {k}, found {len(parts)} values")
+        if number != k:
+            raise MeshReadError(
+                f"{where}: vertex number {number}, expected {k} (vertices must be numbered 1, 2, 3... in order)"
+            )
+        vertices.append([_parse_float(t, where, f"coordinate {c} of vertex {k}") for c, t in zip("xyz", parts[1:])])
+    if not vertices:
+        raise MeshReadError(f"{label}, line {n}: the vertex list is empty")
+    nv = len(vertices)
+
+    # ------------------------------------------------------------------ panels
+    faces: list[list[int]] = []
+    panel_lines: list[int] = []
+    while True:
+        if n >= len(lines):
+            raise MeshReadError(
+                f"{label}, line {len(lines)}: the file ends before the line '0 0 0 0' that closes the "
+                f"panel list (after {len(faces)} panels; truncated file?)"
+            )
+        parts = lines[n].split()
+        n += 1
+        if not parts:
+            continue
+        where = f"{label}, line {n}"
+        k = len(faces) + 1
+        first = _parse_int(parts[0], where, f"a vertex number of panel {k} (or 0 to end the panel list)")
+        if first == 0:
+            break
+        if len(parts) not in (3, 4):
+            raise MeshReadError(f"{where}: expected 4 vertex numbers for panel {k}, found {len(parts)} values")
+        corners = [first] + [_parse_int(t, where, f"a vertex number of panel {k}") for t in parts[1:]]
+        for c in corners:
+            if not 1 <= c <= nv:
+                raise MeshReadError(f"{where}: panel {k} refers to vertex {c}, but there are {nv} vertices")
+        if len(corners) == 3:
+            corners.append(corners[2])
+        faces.append(corners)
+        panel_lines.append(n)
+    if not faces:
+        raise MeshReadError(f"{label}, line {n}: the panel list is empty")
+
+    name = Path(path).stem or "mesh"
+    mesh = _build_mesh(
+        np.array(vertices, dtype=np.float64),
+        np.array(faces, dtype=np.int64) - 1,
+        label=label,
+        name=name,
+        panel_lines=np.array(panel_lines),
+    )
+    metadata = {"format": "nemoh", "path": label, "isym": isym}
+    return MeshFile(mesh, ("xz",) if isym else (), metadata)
+
+
+def write(path: str | os.PathLike[str], mesh: Mesh | MeshFile, *, isym: int | None = None) -> None:
+    """Write a Nemoh mesh ``.dat`` file (atomically).
+
+    Coordinates are written with 17 significant digits (exact round trip); triangles repeat their
+    last vertex.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to write; replaced if it exists.
+    mesh : Mesh or MeshFile
+        The panels. With a MeshFile, ``isym`` defaults to 1 if its symmetry includes ``"xz"``.
+    isym : {0, 1}, optional
+        1 if the mesh is the half y >= 0 of a body symmetric about y = 0 (default 0).
+
+    Raises
+    ------
+    MeshError
+        If ``mesh`` is not a Mesh or MeshFile, ``isym`` is not 0 or 1, or the MeshFile declares
+        symmetry about x = 0, which the format cannot express.
+    OSError
+        If the file cannot be written.
+    """
+    m = _mesh_of(mesh)
+    symmetry = mesh.symmetry if isinstance(mesh, MeshFile) else ()
+    if "yz" in symmetry:
+        raise MeshError(
+            f"mesh '{m.name}': a Nemoh .dat file cannot declare symmetry about the plane x = 0 ('yz'); "
+            f"write the full mesh (MeshFile.full_mesh()) or use a .gdf file"
+        )
+    isym = _check_flag(int("xz" in symmetry) if isym is None else isym, "isym")
+    out = [f"2 {isym}"]
+    fmt = "%d % .16e % .16e % .16e"
+    out.extend(fmt % (k, x, y, z) for k, (x, y, z) in enumerate(m.vertices.tolist(), start=1))
+    out.append("0 0.00 0.00 0.00")
+    out.extend("%d %d %d %d" % tuple(f) for f in (m.faces + 1).tolist())
+    out.append("0 0 0 0")
+    out.append("")
+    _atomic_write_text(path, "\n".join(out))

@@ -1,0 +1,36 @@
+"""Shared fixtures for the validation tests: reference tables and cached solver runs."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REFERENCE = Path(__file__).resolve().parent / "reference"
+
+
+def read_reference(name: str) -> dict[str, np.ndarray]:
+    """Read a reference CSV (first line a '#' comment with the source), missing entries as NaN."""
+    with open(REFERENCE / name, newline="") as fh:
+        rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))]
+    header, body = rows[0], rows[1:]
+    out = {}
+    for k, col in enumerate(header):
+        vals = [r[k] if k < len(r) else "" for r in body]
+        try:
+            out[col] = np.array([float(v) if v.strip() else np.nan for v in vals])
+        except ValueError:
+            out[col] = np.array(vals)
+    return out
+
+
+@pytest.fixture(scope="session")
+def hulme_heave():
+    return read_reference("hulme1982_hemisphere_heave.csv")
+
+
+@pytest.fixture(scope="session")
+def hulme_surge():
+    return read_reference("hulme1982_hemisphere_surge.csv")
