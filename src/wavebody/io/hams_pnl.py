@@ -133,6 +133,11 @@ def read(path: str | os.PathLike[str]) -> MeshFile:
         parts = lines[n].split()
         n += 1
         where = f"{label}, line {n}"
+        if _is_decoration(lines[n - 1]):
+            raise MeshReadError(
+                f"{where}: found {lines[n - 1].strip()[:60]!r} where node {k} of the {nnode} announced "
+                f"on line 4 was expected (is NNODE wrong?)"
+            )
         if len(parts) != 4:
             raise MeshReadError(
                 f"{where}: expected 'node_number x y z' for node {k} of {nnode}, found {lines[n - 1].strip()[:60]!r}"
@@ -156,6 +161,11 @@ def read(path: str | os.PathLike[str]) -> MeshFile:
         parts = lines[n].split()
         n += 1
         where = f"{label}, line {n}"
+        if _is_decoration(lines[n - 1]):
+            raise MeshReadError(
+                f"{where}: found {lines[n - 1].strip()[:60]!r} where panel {k} of the {npanel} announced "
+                f"on line 4 was expected (is NPANEL wrong?)"
+            )
         if len(parts) < 2:
             raise MeshReadError(
                 f"{where}: expected 'panel_number number_of_vertices ids...' for panel {k} of {npanel}, "
@@ -164,7 +174,8 @@ def read(path: str | os.PathLike[str]) -> MeshFile:
         number = _parse_int(parts[0], where, f"the number of panel {k}")
         if number != k:
             raise MeshReadError(
-                f"{where}: panel number {number}, expected {k} (panels must be numbered 1, 2, 3... in order)"
+                f"{where}: panel number {number}, expected {k} (panels must be numbered 1, 2, 3... in order"
+                + ("; is NNODE on line 4 too small?)" if k == 1 else ")")
             )
         nv = _parse_int(parts[1], where, f"the number of vertices of panel {k} (3 or 4)")
         if nv not in (3, 4):

@@ -19,7 +19,8 @@ from wavebody.mesh.mesh import Mesh
 
 def _fixture_root() -> Path | None:
     """The mesh fixtures: tests/fixtures/meshes, $WAVEBODY_MESH_FIXTURES, or the shared folder."""
-    candidates = [Path(__file__).resolve().parents[2] / "fixtures" / "meshes"]
+    here = Path(__file__).resolve()
+    candidates = [here.parents[2] / "fixtures" / "meshes"] if len(here.parents) > 2 else []
     if os.environ.get("WAVEBODY_MESH_FIXTURES"):
         candidates.insert(0, Path(os.environ["WAVEBODY_MESH_FIXTURES"]))
     candidates.append(Path("/work/shared/fixtures/meshes"))
@@ -378,28 +379,28 @@ def test_pnl_errors(tmp_path):
     def variant(name, new_lines):
         return write_text(tmp_path / name, "\n".join(new_lines))
 
-    _raises(variant("trunc.pnl", lines[:600]), "ends after 269 of the 320 panels", "line 600")
+    _raises(variant("trunc.pnl", lines[:600]), "ends after 270 of the 320 panels", "line 600")
     _raises(variant("trunc2.pnl", lines[:100]), "ends after 94 of the 321 nodes")
     _raises(variant("short.pnl", lines[:3]), "line 4", "ends before line 4")
     _raises(variant("head.pnl", lines[:3] + ["320 321 0"] + lines[4:]), "line 4", "NPANEL NNODE ISX ISY")
     # wrong counts
-    _raises(variant("nodes.pnl", lines[:3] + ["320 322 0 0"] + lines[4:]), "line 328", "node 322 of 322")
-    _raises(variant("panels.pnl", lines[:3] + ["321 321 0 0"] + lines[4:]), "320 of the 321 panels")
-    _raises(variant("fewnodes.pnl", lines[:3] + ["320 300 0 0"] + lines[4:]), "panel number 301, expected 1")
+    _raises(variant("nodes.pnl", lines[:3] + ["320 322 0 0"] + lines[4:]), "line 328", "node 322 of the 322", "NNODE")
+    _raises(variant("panels.pnl", lines[:3] + ["321 321 0 0"] + lines[4:]), "line 651", "panel 321 of the 321", "NPANEL")
+    _raises(variant("fewnodes.pnl", lines[:3] + ["320 300 0 0"] + lines[4:]), "panel number 301, expected 1", "NNODE")
     bad = list(lines)
     bad[20] = "    15        0.1  x  -0.9"
     _raises(variant("text.pnl", bad), "line 21", "'x'", "coordinate y of node 15")
     bad[20] = "    15        0.1  inf  -0.9"
     _raises(variant("inf.pnl", bad), "line 21", "non-finite")
     bad = list(lines)
-    bad[340] = "    10    5     1     2     3     4     5"
+    bad[340] = "    11    5     1     2     3     4     5"
     _raises(variant("nv.pnl", bad), "line 341", "5 vertices")
-    bad[340] = "    10    4     1     2     3"
+    bad[340] = "    11    4     1     2     3"
     _raises(variant("ids.pnl", bad), "line 341", "announces 4 vertices but lists 3")
-    bad[340] = "    10    3     1     2     999"
+    bad[340] = "    11    3     1     2     999"
     _raises(variant("range.pnl", bad), "line 341", "refers to node 999")
-    bad[340] = "    11    3     1     2     3"
-    _raises(variant("pnum.pnl", bad), "line 341", "panel number 11, expected 10")
+    bad[340] = "    12    3     1     2     3"
+    _raises(variant("pnum.pnl", bad), "line 341", "panel number 12, expected 11")
 
 
 def test_errors_are_mesh_read_errors_for_each_reader(tmp_path):
@@ -444,6 +445,7 @@ def mutated_fixture(draw, fmt: str) -> bytes:
             lines = text[: draw(st.integers(0, len(text)))].split("\n")
         else:
             lines.insert(i, draw(st.text(max_size=20)))
+        lines = lines or [""]
     return "\n".join(lines).encode("utf-8", errors="surrogatepass")
 
 
