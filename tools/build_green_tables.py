@@ -205,6 +205,18 @@ def y1_regular(x: np.ndarray) -> np.ndarray:
     return out
 
 
+def one_minus_j0(x: np.ndarray) -> np.ndarray:
+    """1 - J0(x) without cancellation (power series for x < 1)."""
+    x = np.asarray(x, dtype=float)
+    z = -0.25 * x * x
+    term = np.ones_like(x)
+    acc = np.zeros_like(x)
+    for k in range(1, 25):
+        term = term * z / (k * k)
+        acc -= term
+    return np.where(x < 1.0, acc, 1.0 - sp.j0(x))
+
+
 def hankel_pq(nu: int, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     r"""Hankel P_nu, Q_nu from the asymptotic series (x >= 20).
 
@@ -375,7 +387,7 @@ def q_reference(X: np.ndarray, Y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         ei[k] = quad(e_int, 0.0, u[k], args=args, epsabs=1e-15, epsrel=1e-14, limit=200)[0]
         di[k] = quad(d_int, 0.0, u[k], args=args, epsabs=1e-15, epsrel=1e-14, limit=200)[0]
     ey = np.exp(-y)
-    omj0 = 1.0 - j0
+    omj0 = one_minus_j0(x)
     Q[m] = -0.5 * np.pi * ey * (h0 + y0t) - ey * omj0 * u - ei
     QX[m] = ey * (-1.0 + 0.5 * np.pi * (h1 + y1t) - j1 * u - omj0 * x / (r * (r + y))) + di
     return Q, QX
@@ -456,7 +468,9 @@ def check_rings(rings, coef, seed: int, pool=None):
             s = np.concatenate([rng.uniform(-1, 1, N_CHECK), se])
             t = np.concatenate([rng.uniform(-1, 1, N_CHECK), te])
             R, th = _patch_points(r0, r1, j * dth, (j + 1) * dth, s, t)
-            R = np.maximum(R, 1e-6)  # avoid the excluded origin itself
+            if r0 == 0.0:  # avoid the excluded origin itself
+                R = np.maximum(R, 1e-6)
+                s = 2.0 * R / r1 - 1.0
             Ss.append(s)
             Ts.append(t)
             Xs.append(R * np.sin(th))
@@ -516,13 +530,14 @@ def _pack(rings, coefs, errs, seconds):
     """Arrays stored in deep_water.npz (see wavebody.green.infinite_depth)."""
     n_lut = int(round(R_BIG / LUT_STEP))
     lut = np.empty(n_lut + 1, dtype=np.int64)
-    ring_tab = np.empty((len(rings), 4))
+    ring_tab = np.empty((len(rings), 5))
     off = 0
     for k, (a, b, nth) in enumerate(rings):
         ia, ib = int(round(a / LUT_STEP)), int(round(b / LUT_STEP))
         lut[ia:ib] = k
-        # s = R0 * sa + sb maps [a, b] to [-1, 1]; sector index = theta * nth/(pi/2)
-        ring_tab[k] = (2.0 / (b - a), -(a + b) / (b - a), nth / (0.5 * math.pi), off)
+        # columns: s = R0 * sa + sb maps [a, b] to [-1, 1]; theta * nth/(pi/2) is
+        # the sector coordinate; index of the ring's first patch; n_theta
+        ring_tab[k] = (2.0 / (b - a), -(a + b) / (b - a), nth / (0.5 * math.pi), off, nth)
         off += nth
     lut[n_lut] = len(rings) - 1  # R0 == R_BIG exactly
     meta = np.array([1.0 / LUT_STEP, R_BIG, float(DEGREE), float(errs.max())])

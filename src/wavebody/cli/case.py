@@ -329,12 +329,6 @@ def _vector3(ctx: _Ctx, key: str, value: Any, *, nonnegative: bool = False, posi
     return out  # type: ignore[return-value]
 
 
-def _table(source: str, name: str, value: Any) -> Mapping[str, Any]:
-    if not isinstance(value, Mapping):
-        raise CaseError(f"{source}: '{name}' must be a section [{name}], got {name} = {_fmt(value)}")
-    return value
-
-
 def _distinct(ctx: _Ctx, key: str, given: Any, values: Sequence[float], unit: str) -> None:
     seen: set[float] = set()
     for v in values:
@@ -629,15 +623,18 @@ def parse_case(data: Mapping[str, Any], *, source: str = "<case>", base_dir: str
         Naming the file, section, key and value at fault, and what is allowed.
     """
     base = Path(base_dir)
-    for name in data:
+    sections = ", ".join(f"[{s}]" for s in _SECTIONS)
+    for name, value in data.items():
+        if not isinstance(value, Mapping):
+            raise CaseError(f"{source}: unknown top-level key '{name}' = {_fmt(value)} (keys belong in one of the "
+                            f"sections {sections})")
         if name not in _SECTIONS:
-            sections = ", ".join(f"[{s}]" for s in _SECTIONS)
             hint = _suggest(name, tuple(_SECTIONS), template="[{}]")
             raise CaseError(f"{source}: unknown section [{name}] (allowed: {sections}){hint}")
     for name in _REQUIRED_SECTIONS:
         if name not in data:
             raise CaseError(f"{source}: missing section [{name}]")
-    tables = {name: _table(source, name, data.get(name, {})) for name in _SECTIONS}
+    tables: dict[str, Mapping[str, Any]] = {name: data.get(name, {}) for name in _SECTIONS}
     env = _environment(source, tables["environment"])
     body = _body(source, tables["body"], base, env)
     waves = _waves(source, tables["waves"], env)

@@ -61,7 +61,7 @@ from numba import njit
 
 from wavebody.green import _bessel_coefficients as _bc
 
-__all__ = ["j0", "j1", "y0", "y1", "j0j1", "y0y1"]
+__all__ = ["j0", "j1", "y0", "y1", "j0j1", "y0y1", "jy01"]
 
 
 def _frozen(values) -> np.ndarray:
@@ -195,4 +195,29 @@ def y0y1(x):
     c = math.cos(x)
     a = 1.0 / math.sqrt(math.pi * x)
     return (a * (p0 * (s - c) + q0 * (c + s)),
+            a * (q1 * (s - c) - p1 * (s + c)))
+
+
+@njit(**_JIT)
+def jy01(x):
+    r"""Return :math:`(J_0, J_1, Y_0, Y_1)(x)` sharing work; :math:`x > 0`."""
+    if x <= 8.0:
+        t = x * x * 0.03125 - 1.0
+        a0 = _clenshaw(_J0S, t)
+        a1 = x * _clenshaw(_J1S, t)
+        lg = _TWO_OVER_PI * math.log(0.5 * x)
+        return (a0, a1, _clenshaw(_Y0S, t) + lg * a0,
+                x * _clenshaw(_Y1S, t) + lg * a1 - _TWO_OVER_PI / x)
+    w = 8.0 / x
+    t = 2.0 * w * w - 1.0
+    p0 = _clenshaw(_P0L, t)
+    q0 = w * _clenshaw(_Q0L, t)
+    p1 = _clenshaw(_P1L, t)
+    q1 = w * _clenshaw(_Q1L, t)
+    s = math.sin(x)
+    c = math.cos(x)
+    a = 1.0 / math.sqrt(math.pi * x)
+    return (a * (p0 * (c + s) + q0 * (c - s)),
+            a * (p1 * (s - c) + q1 * (s + c)),
+            a * (p0 * (s - c) + q0 * (c + s)),
             a * (q1 * (s - c) - p1 * (s + c)))

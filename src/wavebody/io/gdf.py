@@ -136,7 +136,8 @@ def read(path: str | os.PathLike[str]) -> MeshFile:
         )
 
     name = Path(path).stem or "mesh"
-    merged = Mesh.from_panels(coords.reshape(npan, 4, 3), name=name)
+    with np.errstate(over="ignore", invalid="ignore"):  # |x| > ~1e298 overflows the merge rounding
+        merged = Mesh.from_panels(coords.reshape(npan, 4, 3), name=name)
     mesh = _build_mesh(
         merged.vertices, merged.faces, label=label, name=name, panel_lines=line_of[::12]
     )

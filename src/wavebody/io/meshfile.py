@@ -16,6 +16,7 @@ import re
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -164,7 +165,9 @@ def _tokens_with_lines(lines: list[str], start: int) -> tuple[list[str], np.ndar
     return tokens, line_numbers
 
 
-def _floats(tokens: list[str], line_numbers: np.ndarray, label: str, describe) -> np.ndarray:
+def _floats(
+    tokens: list[str], line_numbers: np.ndarray, label: str, describe: Callable[[int], str]
+) -> np.ndarray:
     """Convert tokens to finite floats; ``describe(i)`` names token i in error messages."""
     matches = list(map(_FLOAT_RE.fullmatch, tokens))
     if not all(matches):

@@ -96,11 +96,8 @@ class Mesh:
             i = int(np.flatnonzero(~np.all(np.isfinite(flat), axis=1))[0]) // 4
             raise MeshError(f"mesh '{name}': panel {i} has a non-finite coordinate")
         key = np.round(flat, decimals) + 0.0  # + 0.0 turns -0.0 into 0.0
-        unique, inverse = np.unique(key, axis=0, return_inverse=True)
+        _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
         # keep the first original coordinate of each merged vertex (not the rounded one)
-        first = np.full(len(unique), -1, dtype=np.int64)
-        order = np.arange(len(flat))[::-1]
-        first[inverse.ravel()[order]] = order
         return cls(flat[first], inverse.reshape(-1, 4), name=name)
 
     # ------------------------------------------------------------------ basic sizes

@@ -61,7 +61,7 @@ def test_inverse_of_dispersion(kh):
 def test_against_brentq():
     h = 7.0
     for omega in np.logspace(-3, 1.5, 40):
-        ref = brentq(lambda k: G * k * np.tanh(k * h) - omega**2, 1e-12, 1e6, xtol=1e-300, rtol=1e-15, maxiter=500)
+        ref = brentq(lambda k, w=omega: G * k * np.tanh(k * h) - w**2, 1e-12, 1e6, xtol=1e-300, rtol=1e-15, maxiter=500)
         assert wavenumber(omega, h, G) == pytest.approx(ref, rel=1e-14)
 
 
@@ -78,7 +78,7 @@ def test_continuous_across_branches():
     for y0 in (1e-5, 40.0):
         for y in y0 * np.array([1.0 - 1e-9, 1.0, 1.0 + 1e-9]):
             omega = np.sqrt(y * G / h)
-            ref = brentq(lambda x: x * np.tanh(x) - y, 1e-6, 100.0, xtol=1e-300, rtol=1e-15) / h
+            ref = brentq(lambda x, y=y: x * np.tanh(x) - y, 1e-6, 100.0, xtol=1e-300, rtol=1e-15) / h
             assert wavenumber(omega, h, G) == pytest.approx(ref, rel=1e-14)
 
 

@@ -1,0 +1,1 @@
+"""Independent semi-analytical reference solutions used as test oracles."""
