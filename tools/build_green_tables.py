@@ -421,15 +421,22 @@ def reference_values(X: np.ndarray, Y: np.ndarray, pool=None, chunk: int = 4096)
 # Table layout, fit and verification
 # ----------------------------------------------------------------------------
 def n_theta_for(r_outer: float) -> int:
-    """Number of equal angular sectors so that X varies by <= MAX_DX per patch."""
-    return max(1, int(math.ceil(r_outer * (0.5 * math.pi) / MAX_DX - 1e-9)))
+    """Number of equal sectors in tau so that X varies by <= MAX_DX per patch.
+
+    X = R0 sin(theta) = 2 R0 tau / (1 + tau^2), |dX/dtau| <= 2 R0.
+    """
+    return max(1, int(math.ceil(2.0 * r_outer / MAX_DX - 1e-9)))
 
 
-def _patch_points(r0, r1, th0, th1, s, t):
-    """Map local coordinates (s, t) in [-1, 1]^2 to (R0, theta)."""
+def _patch_points(r0, r1, tau0, tau1, s, t):
+    """Map local coordinates (s, t) in [-1, 1]^2 to (R0, theta).
+
+    The angular coordinate of the table is tau = tan(theta/2) = X / (Y + R0)
+    in [0, 1] (cheaper than atan2 at evaluation, analytic in theta).
+    """
     R = 0.5 * (r0 + r1) + 0.5 * (r1 - r0) * s
-    th = 0.5 * (th0 + th1) + 0.5 * (th1 - th0) * t
-    return R, th
+    tau = 0.5 * (tau0 + tau1) + 0.5 * (tau1 - tau0) * t
+    return R, 2.0 * np.arctan(tau)
 
 
 def fit_rings(rings, pool=None):
@@ -442,7 +449,7 @@ def fit_rings(rings, pool=None):
     S, T = np.meshgrid(nodes, nodes, indexing="ij")
     Xs, Ys = [], []
     for r0, r1, nth in rings:
-        dth = 0.5 * math.pi / nth
+        dth = 1.0 / nth
         for j in range(nth):
             R, th = _patch_points(r0, r1, j * dth, (j + 1) * dth, S, T)
             Xs.append(R * np.sin(th))
@@ -451,6 +458,10 @@ def fit_rings(rings, pool=None):
     npatch = len(Xs)
     vals = np.stack([q.reshape(npatch, n, n), qx.reshape(npatch, n, n)], axis=1)
     coef = cheb_coefficients(cheb_coefficients(vals, axis=-1), axis=-2)
+    # keep the triangle i + j <= DEGREE only (total-degree truncation: the
+    # coefficients decay like rho^-(i+j); halves the evaluation work)
+    i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    coef[..., (i + j) > DEGREE] = 0.0
     return coef
 
 
@@ -463,7 +474,7 @@ def check_rings(rings, coef, seed: int, pool=None):
     te = np.concatenate([-np.ones(m), np.ones(m), edge, edge])
     Ss, Ts, Xs, Ys = [], [], [], []
     for r0, r1, nth in rings:
-        dth = 0.5 * math.pi / nth
+        dth = 1.0 / nth
         for j in range(nth):
             s = np.concatenate([rng.uniform(-1, 1, N_CHECK), se])
             t = np.concatenate([rng.uniform(-1, 1, N_CHECK), te])
@@ -535,9 +546,9 @@ def _pack(rings, coefs, errs, seconds):
     for k, (a, b, nth) in enumerate(rings):
         ia, ib = int(round(a / LUT_STEP)), int(round(b / LUT_STEP))
         lut[ia:ib] = k
-        # columns: s = R0 * sa + sb maps [a, b] to [-1, 1]; theta * nth/(pi/2) is
-        # the sector coordinate; index of the ring's first patch; n_theta
-        ring_tab[k] = (2.0 / (b - a), -(a + b) / (b - a), nth / (0.5 * math.pi), off, nth)
+        # columns: s = R0 * sa + sb maps [a, b] to [-1, 1]; tau * n_tau is the
+        # sector coordinate; index of the ring's first patch; n_tau
+        ring_tab[k] = (2.0 / (b - a), -(a + b) / (b - a), float(nth), off, nth)
         off += nth
     lut[n_lut] = len(rings) - 1  # R0 == R_BIG exactly
     meta = np.array([1.0 / LUT_STEP, R_BIG, float(DEGREE), float(errs.max())])

@@ -99,7 +99,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     s0, s1, x0, x1 = rankine_matrices(p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights, want_d)
     s_plus = s0 + s1
     x_plus = x0 + x1
-    tab = load_deep_water_table()
+    t = load_deep_water_table()
+    tab = (t.meta, t.lut, t.rings, t.coef)
 
     nw, nb, nd = len(omegas), len(betas), len(dofs)
     added = np.zeros((nw, nd, nd))

@@ -27,7 +27,7 @@ def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want
     rh = np.sqrt(dx * dx + dy * dy)
     big_x = k * rh
     big_y = -k * (zi + qz)
-    f, fx = wave_term(big_x, big_y, tab)
+    f, fx = wave_term(big_x, big_y, tab[0], tab[1], tab[2], tab[3])
     r0 = np.sqrt(big_x * big_x + big_y * big_y)
     vert = f + 1.0 / r0
     if rh > 0.0:
@@ -99,7 +99,7 @@ def wave_influence(k, centers, normals, areas, radii, corners, qpoints, qweights
                                 a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want_d, tab)
                                 ws += a1
                                 wx += a2
-            elif d_img < 8.0 * rj or k * rj > 0.1:
+            elif d_img < 8.0 * rj or k * rj > 0.5:
                 for q in range(qweights.shape[1]):
                     a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qpoints[j, q, 0], qpoints[j, q, 1], qpoints[j, q, 2],
                                          qweights[j, q], njx, njy, njz, k, want_d, tab)

@@ -93,10 +93,10 @@ def _clenshaw(c, t):
     b2 = 0.0
     t2 = 2.0 * t
     for k in range(c.shape[0] - 1, 0, -1):
-        b0 = t2 * b1 - b2 + c[k]
+        b0 = t2 * b1 + (c[k] - b2)  # shorter dependency chain than (t2 b1 - b2) + c
         b2 = b1
         b1 = b0
-    return t * b1 - b2 + c[0]
+    return t * b1 + (c[0] - b2)
 
 
 @njit(**_JIT)

@@ -98,6 +98,10 @@ __all__ = ["DeepWaterTable", "load_deep_water_table", "wave_term", "wave_term_ar
 
 _JIT = dict(cache=True, fastmath=False, error_model="numpy", nogil=True)
 
+# 1/m for the Legendre recurrence of the far field (read-only constant)
+_RECIP = np.concatenate(([0.0], 1.0 / np.arange(1.0, 129.0)))
+_RECIP.flags.writeable = False
+
 
 class DeepWaterTable(NamedTuple):
     """Arrays of the (R0, theta) Chebyshev table, in :func:`wave_term` order.
@@ -144,11 +148,15 @@ def load_deep_water_table() -> DeepWaterTable:
 
 @njit(**_JIT)
 def _cheb2_pair(coef, p, s, t):
-    r"""Evaluate both tensor Chebyshev series of patch ``p`` at (s, t).
+    r"""Evaluate both Chebyshev series of patch ``p`` at local (s, t).
 
+    The series are :math:`\sum_{i + j < n} c_{ij} T_i(s) T_j(t)`
+    (total-degree truncation; the table stores zeros for :math:`i + j \ge n`).
     Nested Clenshaw: for each radial index :math:`i` the inner sum
-    :math:`v_i = \sum_j c_{ij} T_j(t)`, then :math:`\sum_i v_i T_i(s)`.  The
-    two functions are interleaved for instruction-level parallelism.
+    :math:`v_i = \sum_{j < n - i} c_{ij} T_j(t)`, then
+    :math:`\sum_i v_i T_i(s)`.  The two functions are interleaved for
+    instruction-level parallelism, and every step is written as
+    :math:`2t\,b_1 + (c - b_2)` to shorten the dependency chain.
     """
     n = coef.shape[2]
     t2 = 2.0 * t
@@ -157,30 +165,40 @@ def _cheb2_pair(coef, p, s, t):
     a2 = 0.0
     b1 = 0.0
     b2 = 0.0
-    for i in range(n - 1, -1, -1):
+    for i in range(n - 1, 0, -1):
         c1 = 0.0
         c2 = 0.0
         d1 = 0.0
         d2 = 0.0
-        for j in range(n - 1, 0, -1):
-            c0 = t2 * c1 - c2 + coef[p, 0, i, j]
-            d0 = t2 * d1 - d2 + coef[p, 1, i, j]
+        for j in range(n - 1 - i, 0, -1):
+            c0 = t2 * c1 + (coef[p, 0, i, j] - c2)
+            d0 = t2 * d1 + (coef[p, 1, i, j] - d2)
             c2 = c1
             c1 = c0
             d2 = d1
             d1 = d0
-        vq = t * c1 - c2 + coef[p, 0, i, 0]
-        vx = t * d1 - d2 + coef[p, 1, i, 0]
-        if i > 0:
-            a0 = s2 * a1 - a2 + vq
-            b0 = s2 * b1 - b2 + vx
-            a2 = a1
-            a1 = a0
-            b2 = b1
-            b1 = b0
-        else:
-            return s * a1 - a2 + vq, s * b1 - b2 + vx
-    return 0.0, 0.0
+        vq = t * c1 + (coef[p, 0, i, 0] - c2)
+        vx = t * d1 + (coef[p, 1, i, 0] - d2)
+        a0 = s2 * a1 + (vq - a2)
+        b0 = s2 * b1 + (vx - b2)
+        a2 = a1
+        a1 = a0
+        b2 = b1
+        b1 = b0
+    c1 = 0.0
+    c2 = 0.0
+    d1 = 0.0
+    d2 = 0.0
+    for j in range(n - 1, 0, -1):
+        c0 = t2 * c1 + (coef[p, 0, 0, j] - c2)
+        d0 = t2 * d1 + (coef[p, 1, 0, j] - d2)
+        c2 = c1
+        c1 = c0
+        d2 = d1
+        d1 = d0
+    vq = t * c1 + (coef[p, 0, 0, 0] - c2)
+    vx = t * d1 + (coef[p, 1, 0, 0] - d2)
+    return s * a1 + (vq - a2), s * b1 + (vx - b2)
 
 
 @njit(**_JIT)
@@ -200,11 +218,13 @@ def _far_field(X, Y, R0):
         n_sum += a * pm
         nx_sum += a * dpp
         m += 1
-        if m >= R0 or a < 1e-18 * inv:
+        if m >= R0 or m >= 127 or a < 1e-18 * inv:
             break
         a *= m * inv
-        # advance Legendre: P_{m} from P_{m-1}, P_{m-2}; P'_{m+1} = P'_{m-1} + (2m+1) P_m
-        pnew = ((2 * m - 1) * c * pm - (m - 1) * pm1) / m
+        # advance Legendre: m P_m = (2m-1) c P_{m-1} - (m-1) P_{m-2};
+        # P'_{m+1} = P'_{m-1} + (2m+1) P_m.  1/m from a constant table.
+        rm = _RECIP[m]
+        pnew = (2.0 - rm) * c * pm - (1.0 - rm) * pm1
         pm1 = pm
         pm = pnew
         dnew = dpm + (2 * m + 1) * pm
@@ -233,9 +253,10 @@ def wave_term(X, Y, meta, lut, rings, coef):
     R0 = math.sqrt(X * X + Y * Y)
     ey = math.exp(-Y)
     if R0 < meta[1]:
+        yr = Y + R0
         ir = lut[int(R0 * meta[0])]
         s = R0 * rings[ir, 0] + rings[ir, 1]
-        u = math.atan2(X, Y) * rings[ir, 2]
+        u = (X / yr) * rings[ir, 2]  # tau = tan(theta/2) = X / (Y + R0), times n_tau
         js = int(u)
         nth = int(rings[ir, 4])
         if js >= nth:
@@ -243,7 +264,6 @@ def wave_term(X, Y, meta, lut, rings, coef):
         t = 2.0 * (u - js) - 1.0
         q, qx = _cheb2_pair(coef, int(rings[ir, 3]) + js, s, t)
         bj0, bj1 = j0j1(X)
-        yr = Y + R0
         lg = math.log(yr)
         p = q - ey * bj0 * lg
         px = qx + ey * (bj1 * lg - bj0 * X / (R0 * yr))

@@ -1,0 +1,52 @@
+"""Own numba Bessel functions against scipy.special."""
+import numpy as np
+import pytest
+import scipy.special as sp
+
+from wavebody.green import bessel
+
+X = np.unique(np.concatenate([
+    np.geomspace(1e-6, 200.0, 5000),
+    np.linspace(1e-6, 200.0, 5000),
+    [7.999999999, 8.0, 8.000000001, 1.0, 2.0, 20.0],
+]))
+
+
+def _values(f):
+    return np.array([f(float(x)) for x in X])
+
+
+@pytest.mark.parametrize("name, ref", [("j0", sp.j0), ("j1", sp.j1), ("y0", sp.y0), ("y1", sp.y1)])
+def test_against_scipy(name, ref):
+    got = _values(getattr(bessel, name))
+    want = ref(X)
+    # absolute 1e-13, relative for the large |Y0|, |Y1| near the origin
+    err = np.abs(got - want) / np.maximum(1.0, np.abs(want))
+    assert err.max() < 1e-13, (name, err.max(), X[err.argmax()])
+
+
+def test_large_x_modulus_relative():
+    x = X[X > 8.0]
+    for fj, fy, rj, ry in [(bessel.j0, bessel.y0, sp.j0, sp.y0), (bessel.j1, bessel.y1, sp.j1, sp.y1)]:
+        gj = np.array([fj(v) for v in x])
+        gy = np.array([fy(v) for v in x])
+        mod = np.hypot(rj(x), ry(x))
+        assert (np.hypot(gj - rj(x), gy - ry(x)) / mod).max() < 1e-13
+
+
+def test_pairs_match_single_functions():
+    for x in X[::97]:
+        j0, j1 = bessel.j0j1(x)
+        y0, y1 = bessel.y0y1(x)
+        a, b, c, d = bessel.jy01(x)
+        assert j0 == pytest.approx(bessel.j0(x), abs=1e-15)
+        assert j1 == pytest.approx(bessel.j1(x), abs=1e-15)
+        assert y0 == pytest.approx(bessel.y0(x), rel=1e-14, abs=1e-15)
+        assert y1 == pytest.approx(bessel.y1(x), rel=1e-14, abs=1e-15)
+        assert (a, b) == pytest.approx((j0, j1), abs=1e-15)
+        assert (c, d) == pytest.approx((y0, y1), rel=1e-14, abs=1e-15)
+
+
+def test_origin():
+    assert bessel.j0(0.0) == pytest.approx(1.0, abs=2e-15)
+    assert bessel.j1(0.0) == 0.0
