@@ -38,16 +38,19 @@ This script produces two artefacts that are committed to the repository:
         P_X = \partial_X\big[-e^{-Y} J_0(X) \log(Y + R_0)\big] + Q_X,
 
     on :math:`0 \le R_0 \le R_{big}`, :math:`0 \le \theta \le \pi/2`,
-    :math:`X = R_0 \sin\theta`, :math:`Y = R_0\cos\theta`.  The disc is cut in
-    rings (edges on a grid of step ``LUT_STEP`` so that the ring of a radius
-    is found by one table look-up) and every ring in ``n_theta`` equal
-    angular sectors, with ``n_theta`` chosen so that :math:`X` varies by at
-    most ``MAX_DX`` in a patch.  On each patch both functions are
+    :math:`X = R_0 \sin\theta`, :math:`Y = R_0\cos\theta`.  The angular
+    coordinate of the table is :math:`\tau = \tan(\theta/2) = X/(Y+R_0)`
+    (analytic in :math:`\theta`, one division to evaluate).  The quarter disc
+    is cut in rings (edges on a grid of step ``LUT_STEP`` so that the ring of
+    a radius is found by one table look-up) and every ring in ``n_tau`` equal
+    sectors in :math:`\tau`, with ``n_tau`` chosen so that :math:`X` varies by
+    at most ``MAX_DX`` in a patch.  On each patch both functions are
     interpolated at the ``(DEGREE+1)^2`` tensor Chebyshev points of the first
-    kind.  Every patch is then checked at ``N_CHECK`` pseudo-random points
-    (fixed seed) and on its edges against the reference; a ring whose error
-    exceeds ``TOL`` is split in two (radially) or gets more sectors, and the
-    process is repeated until every patch passes.
+    kind and the coefficients with :math:`i + j > ` ``DEGREE`` are dropped
+    (total-degree truncation).  Every patch is then checked at ``N_CHECK``
+    pseudo-random points (fixed seed) and on its edges against the reference;
+    a ring whose error exceeds ``TOL`` is split in two (radially) or gets more
+    sectors, and the process is repeated until every patch passes.
 
     Reference values (Newman 1985 form, rearranged so that nothing cancels;
     :math:`U = \operatorname{asinh}(Y/X)`):
@@ -113,8 +116,8 @@ EULER = 0.57721566490153286061
 # ----------------------------------------------------------------------------
 R_BIG = 32.0  # outer radius of the table; asymptotic expansion beyond
 LUT_STEP = 0.125  # ring edges are multiples of this
-DEGREE = 12  # Chebyshev degree per direction
-MAX_DX = 1.5  # max variation of X = R0 sin(theta) across a patch
+DEGREE = 10  # Chebyshev degree per direction (total-degree truncated)
+MAX_DX = 1.1  # max variation of X = R0 sin(theta) across a patch
 TOL = 5e-12  # required max abs fit error per patch (Q and Q_X)
 N_CHECK = 24  # random check points per patch (plus edge points)
 # initial ring edges (refined automatically when needed)
@@ -534,10 +537,12 @@ def build_table(pool=None, verbose: bool = True):
         errs = check_rings(rings, coefs, seed=1 + it + 1, pool=pool)
     else:
         raise RuntimeError("table refinement did not converge")
-    return _pack(rings, coefs, errs, time.time() - t_start)
+    if verbose:
+        print(f"  table fitted and verified in {time.time() - t_start:.0f} s")
+    return _pack(rings, coefs, errs)
 
 
-def _pack(rings, coefs, errs, seconds):
+def _pack(rings, coefs, errs):
     """Arrays stored in deep_water.npz (see wavebody.green.infinite_depth)."""
     n_lut = int(round(R_BIG / LUT_STEP))
     lut = np.empty(n_lut + 1, dtype=np.int64)
@@ -559,7 +564,6 @@ def _pack(rings, coefs, errs, seconds):
         "coef": np.ascontiguousarray(coefs),
         "ring_edges": np.array([r[0] for r in rings] + [rings[-1][1]]),
         "fit_error": errs,
-        "generation_seconds": np.array(seconds),
     }
 
 

@@ -46,26 +46,30 @@ condition on z = -T), with ``u = z + h``:
 Two discretisations of the matching on r = a are implemented:
 
 ``scheme="edge"`` (default)
-    The radial velocity ``U(z)`` on the gap interface is the unknown.  It is
-    expanded in ``n_terms`` functions that carry the exact corner behaviour
-    (distance to the corner (a, -T) to the power -1/3, 270 degree corner):
-    ``(1 - u^2/d^2)^(-1/3) C_2p^(1/6)(u/d)`` (even Gegenbauer polynomials; even
-    in u because of the sea-bed Neumann condition).  The exterior and interior
-    coefficients follow from ``U`` by orthogonality; continuity of the
+    The radial velocity ``U(z)`` on the gap interface r = a, -h < z < -T is
+    the unknown.  It is expanded in ``n_terms`` functions of ``x = u/d``
+    built on the local corner expansion at (a, -T) (270 degree corner, so
+    ``U ~ rho^(2j/3 - 1)``): ``n_terms - 2`` functions
+    ``(1 - x^2)^(-1/3) C_2p^(1/6)(x)`` (even Gegenbauer polynomials; even in
+    u because of the sea-bed Neumann condition), plus ``(1 - x^2)^(1/3)``
+    and ``1`` for the rho^(1/3) and rho^1 terms.  Exterior and interior
+    coefficients follow from ``U`` by orthogonality (the body-wall velocity
+    supplies the rest of the exterior projection); continuity of the
     potential across the gap is imposed by Galerkin projection onto the same
-    functions.  All projections of the eigenfunctions onto this basis are in
-    closed form (Bessel functions of order 2p + 1/6).  The eigenfunction
-    series are summed with ``n_series`` exterior modes (the interior count is
-    scaled by d/h so both regions have the same vertical resolution).
-    Convergence in ``n_terms`` is very fast; the series truncation error
-    decays like n_series^(-4/3) and is small at the default.
+    functions (a symmetric system).  Every projection of an eigenfunction on
+    a basis function is closed form (Gegenbauer's integral, Bessel functions
+    of order 2p + nu).  The eigenfunction series are summed with n_series,
+    2, 4 and 8 n_series exterior modes (interior count scaled by d/h) and
+    Richardson-extrapolated with the known tail exponents 4/3, 5/3, 2.
+    Measured self-consistency: ~1e-7 relative (A, B), see the tests.
 
 ``scheme="plain"``
     Textbook matching with ``n_terms`` exterior and ``~n_terms d/h``
     interior eigenfunctions: radial velocity over the whole depth projected
-    onto ``Z_k``, potential over the gap onto ``Y_l``.  Converges like
-    n_terms^-2 only (the corner singularity); kept as an independent
-    cross-check of the edge scheme.
+    onto ``Z_k``, potential over the gap onto ``Y_l``.  Converges only like
+    n_terms^-2 (the corner singularity is not represented); kept as an
+    independent cross-check of the edge scheme (it shares nothing with it
+    except the eigenfunctions, particular solutions and load integrals).
 """
 
 from __future__ import annotations
@@ -80,17 +84,23 @@ __all__ = [
     "group_velocity",
     "radiation_coefficients",
     "excitation",
+    "hydrodynamics",
     "zero_frequency_heave_force",
 ]
 
-import os
-_SECOND = float(os.environ.get("TC_SECOND", "0.5"))
+def _edge_families(n_terms):
+    """Edge-function families ``(nu, count)`` for ``n_terms`` functions.
 
-
-def families(n_terms):
-    """Split n_terms edge functions between the rho^-1/3 and rho^1/3 families."""
-    n2 = int(round(_SECOND * n_terms))
-    return [(1.0 / 6.0, n_terms - n2), (5.0 / 6.0, n2)]
+    The radial velocity on the gap near the corner (a, -T) behaves like
+    rho^(2j/3 - 1), j = 1, 2, 3, ... (rho: distance to the corner).  nu = 1/6
+    carries rho^(-1/3) times integer powers; one nu = 5/6 function adds the
+    rho^(1/3) term and one nu = 1/2 function (a constant) the rho^1 term.
+    Only one function of each extra family is used: the families are nearly
+    linearly dependent and more of them would only degrade the conditioning.
+    """
+    if n_terms < 3:
+        raise ValueError("the edge scheme needs n_terms >= 3")
+    return [(1.0 / 6.0, n_terms - 2), (5.0 / 6.0, 1), (0.5, 1)]
 
 
 # --------------------------------------------------------------------------
@@ -245,6 +255,32 @@ class _Vertical:
         return self._M
 
 
+def _jv_even_steps(nu, P, x):
+    """``J_(nu + 2p)(x)`` for p = 0..P-1 (columns), x > 0 (rows).
+
+    Where x exceeds the highest order the upward three-term recurrence
+    J_(n+1) = (2n/x) J_n - J_(n-1) is stable and replaces most Bessel calls;
+    elsewhere scipy's jv is used directly.
+    """
+    out = np.empty((x.size, P))
+    top = nu + 2 * (P - 1)
+    big = x > top + 10.0
+    if np.any(~big):
+        out[~big] = special.jv(nu + 2 * np.arange(P)[None, :], x[~big, None])
+    if np.any(big):
+        xb = x[big]
+        jm, j = special.jv(nu, xb), special.jv(nu + 1.0, xb)
+        out[big, 0] = jm
+        order = nu + 1.0
+        for p in range(1, P):
+            for _ in range(2):  # advance the order by 2, through nu + 2p - 1
+                jm, j = j, (2.0 * order / xb) * j - jm
+                order += 1.0
+            # now jm = J_(nu + 2p), j = J_(nu + 2p + 1)
+            out[big, p] = jm
+    return out
+
+
 class _EdgeBasis:
     """Gap-velocity basis built from families of weighted even Gegenbauer
     polynomials, ``x = u/d``::
@@ -273,8 +309,8 @@ class _EdgeBasis:
                      - special.gammaln(nu))
 
             def cos_proj(kappa):
-                x = kappa[:, None] * d
-                return 0.5 * d * sgn[None, :] * special.jv(order[None, :], x) / x**nu
+                x = kappa * d
+                return 0.5 * d * sgn[None, :] * _jv_even_steps(nu, P, x) / x[:, None]**nu
 
             E = np.empty((vert.kn.size + 1, P))
             # int_0^d w_p cosh(k0 u) du / cosh(k0 h) = (d/2) I_(2p+nu)(b)/b^nu / cosh(k0 h)
@@ -342,10 +378,19 @@ def _bottom_moments(m, a, lam):
 # the matched problem for one azimuthal order
 # --------------------------------------------------------------------------
 
-# Richardson exponents of the series-truncation error of the edge scheme
-# (n_series^-4/3 then n_series^-5/3, from the k^-7/3 and k^-8/3 decay of the
-# series terms with the r^-1/3 corner velocity); measured to hold cleanly.
-_RICHARDSON = tuple(float(eval(x)) for x in os.environ.get("TC_RICH", "4/3,5/3").split(","))
+# Richardson exponents of the series-truncation error of the edge scheme.
+# The series terms decay like k^-7/3, k^-8/3, k^-3 (products of the
+# rho^-1/3, rho^1/3 and rho^1 edge projections with ~1/k eigenfunction
+# weights), so the truncation error is c1 K^-4/3 + c2 K^-5/3 + c3 K^-2 + ...;
+# the levels n_series * (1, 2, 4, 8) remove these three terms.  (Measured:
+# the extrapolated values change by < 1e-7 relative when n_series doubles.)
+_RICHARDSON = (4.0 / 3.0, 5.0 / 3.0, 2.0)
+
+
+def _rmul(R, z):
+    """``R @ z`` for real R and complex z (much faster than mixed-type BLAS)."""
+    z = np.asarray(z)
+    return R @ z.real + 1j * (R @ z.imag)
 
 
 class _Problem:
@@ -375,8 +420,9 @@ class _Problem:
         self.k0, self.kn = wavenumbers(omega, h, g, n_ext - 1)
         self.v = _Vertical(self.k0, self.kn, h, T, n_int)
         if scheme == "edge":
-            self.basis = _EdgeBasis(self.v, families(n_terms))
+            self.basis = _EdgeBasis(self.v, _edge_families(n_terms))
         self._radial = {}
+        self._ops = {}
         self.set_level(0)
 
     def set_level(self, j):
@@ -422,14 +468,10 @@ class _Problem:
 
         bs = self.basis
         E, G = bs.E[:nk], bs.G[:nl]
-        ext = 1.0 / (Rp * Nn)                   # A_k = (E c + F_k) ext_k
-        free = Sp != 0.0                        # l = 0 has S' = 0 when m = 0
-        inv = np.zeros(nl)
-        inv[free] = 1.0 / (Sp[free] * Q[free])  # C_l = (G c - Pi_l) inv_l
-        Mat = (E.T * ext) @ E - (G.T * inv) @ G
+        Mat, ext, inv, free = self._edge_operator(m)
         rhs = (p0 * bs.w0 + p2 * bs.w2
                - G.T @ (Pi * inv)
-               - E.T @ (wall * ext)
+               - _rmul(E.T, wall * ext)
                - inc * E[0])
         P = bs.P
         if np.all(free):
@@ -444,22 +486,57 @@ class _Problem:
             big[P, :P] = G[0]
             sol = np.linalg.solve(big, np.concatenate([rhs, [Pi[0]]]))
             c, C0 = sol[:P], sol[P]
-        A = (E @ c + wall) * ext
-        C = ((G @ c - Pi) * inv).astype(complex)
+        A = (_rmul(E, c) + wall) * ext
+        C = (_rmul(G, c) - Pi) * inv
         if C0 is not None:
             C[0] = C0
         return A, C
+
+    def _edge_operator(self, m):
+        """Galerkin matrix of the edge scheme for order m at the current
+        truncation (cached; each level adds the new modes to the previous)::
+
+            Mat_qp = sum_k E_kq E_kp ext_k - sum_l G_lq G_lp inv_l
+            ext_k = 1/(R_k'(a) N_k),  inv_l = 1/(S_l'(a) Q_l)  (S_l' != 0)
+        """
+        key = (m, self.nk)
+        if key in self._ops:
+            return self._ops[key]
+        v, bs = self.v, self.basis
+        Rp, Sp, _ = self.radial(m)
+        ext_all = 1.0 / (Rp * v.Nn)               # A_k = (E c + F_k) ext_k
+        free_all = Sp != 0.0                      # l = 0 has S' = 0 when m = 0
+        inv_all = np.zeros(v.lam.size)
+        inv_all[free_all] = 1.0 / (Sp[free_all] * v.Q[free_all])  # C_l = (G c - Pi_l) inv_l
+        # previous level (fewer modes) to extend, if any
+        prev = [k for k in self._ops if k[0] == m and k[1] < self.nk]
+        if prev:
+            nk0 = max(p[1] for p in prev)
+            Mat0 = self._ops[(m, nk0)][0]
+            nl0 = self._ops[(m, nk0)][2].size
+            k_lo, l_lo = nk0, nl0
+        else:
+            # propagating mode (complex weight) separately, the rest is real
+            Mat0 = ext_all[0] * np.outer(bs.E[0], bs.E[0])
+            k_lo, l_lo = 1, 0
+        Ek = bs.E[k_lo:self.nk]
+        Gl = bs.G[l_lo:self.nl]
+        Mat = (Mat0 + (Ek.T * ext_all[k_lo:self.nk].real) @ Ek
+               - (Gl.T * inv_all[l_lo:self.nl]) @ Gl)
+        out = (Mat, ext_all[:self.nk], inv_all[:self.nl], free_all[:self.nl])
+        self._ops[key] = out
+        return out
 
     # ---- surface integrals of a solution -----------------------------------
 
     def wall_integrals(self, A):
         """``int_{-T}^0 phi(a,z) dz`` and ``int_{-T}^0 z phi(a,z) dz``."""
         nk = A.size
-        return np.dot(A, self.v.s0[:nk]), np.dot(A, self.v.s1[:nk])
+        return _rmul(self.v.s0[:nk], A), _rmul(self.v.s1[:nk], A)
 
     def bottom_integral(self, m, C):
         """``int_0^a phi_hom(r,-T) r^(m+1) dr`` of the homogeneous interior part."""
-        return np.dot(C, self.radial(m)[2][:C.size])
+        return _rmul(self.radial(m)[2][:C.size], C)
 
     def extrapolate(self, func):
         """Evaluate ``func()`` (a dict of complex numbers) at every truncation
@@ -545,15 +622,57 @@ def _diffraction_raw(prob: _Problem, rho):
     return out
 
 
-def _default_series(n_series, h, T):
+def _default_series(n_series, h, T, n_terms):
+    """Base series length (the extrapolation also uses 2x, 4x and 8x)."""
     if n_series is not None:
         return int(n_series)
-    # the base truncation (the extrapolation also uses 2x and 4x): at least
-    # ~100 modes across the shorter of the wall and the gap
-    return int(min(8000, max(1000, math.ceil(100.0 * h / min(T, h - T)))))
+    d = h - T
+    nu_max = 2.0 * max(n_terms - 3, 0) + 1.0 / 6.0
+    need = max(2000.0,
+               100.0 * h / T,                          # ~100 modes over the wall
+               3.0 * nu_max**2 * h / (math.pi * d))    # Bessel-asymptotic tail regime
+    return int(min(8000, math.ceil(need)))
 
 
-def radiation_coefficients(a, T, h, omega, *, rho=1025.0, g=9.81, n_terms=60,
+def _make_problem(a, T, h, omega, g, n_terms, scheme, n_series):
+    if not (a > 0.0 and 0.0 < T < h):
+        raise ValueError("need a > 0 and 0 < T < h")
+    if scheme not in DEFAULT_N_TERMS:
+        raise ValueError("scheme must be 'edge' or 'plain'")
+    if n_terms is None:
+        n_terms = DEFAULT_N_TERMS[scheme]
+    return _Problem(a, T, h, omega, g, n_terms, scheme,
+                    _default_series(n_series, h, T, n_terms) if scheme == "edge" else 0)
+
+
+DEFAULT_N_TERMS = {"edge": 16, "plain": 200}
+
+
+def _coefficients(prob, I, rho):
+    res = {}
+    for key in ("11", "33", "55", "15", "51"):
+        val = I["I" + key]
+        res["A" + key] = -rho * val.real
+        res["B" + key] = -rho * prob.omega * val.imag
+    res["k0"] = prob.k0
+    res["Cg"] = group_velocity(prob.omega, prob.k0, prob.h)
+    return res
+
+
+def _haskind(prob, I, rho):
+    omega, g = prob.omega, prob.g
+    ka = prob.k0 * prob.a
+    N0 = prob.v.Nn[0]
+    res = {}
+    for name, m, far in (("F1", 1, I["far1"]), ("F3", 0, I["far3"]), ("F5", 1, I["far5"])):
+        c_m = 2.0 * math.pi if m == 0 else math.pi
+        res[name] = (-1j * omega * rho * c_m * _alpha(m, g, omega) * far * N0
+                     * (2j / math.pi) / special.hankel1(m, ka))
+    res["k0"] = prob.k0
+    return res
+
+
+def radiation_coefficients(a, T, h, omega, *, rho=1025.0, g=9.81, n_terms=None,
                            scheme="edge", n_series=None) -> dict:
     """Added mass and damping of the truncated cylinder (SI units).
 
@@ -562,30 +681,23 @@ def radiation_coefficients(a, T, h, omega, *, rho=1025.0, g=9.81, n_terms=60,
     free surface), plus ``k0`` and ``Cg``.  A15/B15 come from the pitch
     radiation problem and A51/B51 from the surge problem.
 
-    ``n_terms`` is the number of edge-conditioned gap-velocity functions
-    (``scheme="edge"``) or of exterior eigenfunctions (``scheme="plain"``).
-    ``n_series`` (edge scheme) is the base number of exterior eigenfunctions
-    in the series; the results are Richardson-extrapolated from
-    n_series, 2 n_series and 4 n_series modes (default n_series:
-    ``100 h / min(T, h - T)`` clipped to [1000, 8000]).
+    ``n_terms``: number of edge-conditioned gap-velocity functions
+    (``scheme="edge"``, default 16) or of exterior eigenfunctions
+    (``scheme="plain"``, default 200).  ``n_series`` (edge scheme): base
+    number of exterior eigenfunctions in the series; results are
+    Richardson-extrapolated from n_series x (1, 2, 4, 8) modes.  Default:
+    max(2000, 100 h/T, 3 nu_max^2 h/(pi (h-T))) capped at 8000, where
+    nu_max = 2 n_terms - 5.8 is the highest Bessel order of the edge basis.
     """
-    prob = _Problem(a, T, h, omega, g, n_terms, scheme, _default_series(n_series, h, T))
-    I = prob.extrapolate(lambda: _radiation_raw(prob))
-    res = {}
-    for key in ("11", "33", "55", "15", "51"):
-        val = I["I" + key]
-        res["A" + key] = -rho * val.real
-        res["B" + key] = -rho * omega * val.imag
-    res["k0"] = prob.k0
-    res["Cg"] = group_velocity(omega, prob.k0, h)
-    return res
+    prob = _make_problem(a, T, h, omega, g, n_terms, scheme, n_series)
+    return _coefficients(prob, prob.extrapolate(lambda: _radiation_raw(prob)), rho)
 
 
-def excitation(a, T, h, omega, *, rho=1025.0, g=9.81, n_terms=60, method="diffraction",
+def excitation(a, T, h, omega, *, rho=1025.0, g=9.81, n_terms=None, method="diffraction",
                scheme="edge", n_series=None) -> dict:
     """Complex exciting loads F1, F3, F5 (N, N, N m per metre of wave
     amplitude) for the unit-amplitude incident wave along +x (``phi_I`` in
-    the module docstring, time factor exp(-i omega t)).
+    the module docstring, time factor exp(-i omega t)); also ``k0``.
 
     ``method="diffraction"`` solves the scattering problem directly;
     ``method="haskind"`` uses Haskind's relation with the far-field
@@ -597,22 +709,28 @@ def excitation(a, T, h, omega, *, rho=1025.0, g=9.81, n_terms=60, method="diffra
     with c_0 = 2 pi, c_1 = pi, alpha_m = -(i g/omega) eps_m i^m and
     N_0 = int_{-h}^0 Z_0^2 dz.
     """
-    prob = _Problem(a, T, h, omega, g, n_terms, scheme, _default_series(n_series, h, T))
-    ka = prob.k0 * a
-    if method == "haskind":
-        I = prob.extrapolate(lambda: _radiation_raw(prob))
-        N0 = prob.v.Nn[0]
-        res = {}
-        for name, m, far in (("F1", 1, I["far1"]), ("F3", 0, I["far3"]), ("F5", 1, I["far5"])):
-            c_m = 2.0 * math.pi if m == 0 else math.pi
-            res[name] = (-1j * omega * rho * c_m * _alpha(m, g, omega) * far * N0
-                         * (2j / math.pi) / special.hankel1(m, ka))
-    elif method == "diffraction":
-        res = prob.extrapolate(lambda: _diffraction_raw(prob, rho))
-    else:
+    if method not in ("diffraction", "haskind"):
         raise ValueError("method must be 'diffraction' or 'haskind'")
+    prob = _make_problem(a, T, h, omega, g, n_terms, scheme, n_series)
+    if method == "haskind":
+        return _haskind(prob, prob.extrapolate(lambda: _radiation_raw(prob)), rho)
+    res = prob.extrapolate(lambda: _diffraction_raw(prob, rho))
     res["k0"] = prob.k0
     return res
+
+
+def hydrodynamics(a, T, h, omega, *, rho=1025.0, g=9.81, n_terms=None, scheme="edge",
+                  n_series=None) -> dict:
+    """Everything at one frequency from one set-up (cheaper than separate
+    calls): ``{"radiation": radiation_coefficients(...),
+    "diffraction": excitation(..., method="diffraction"),
+    "haskind": excitation(..., method="haskind")}``."""
+    prob = _make_problem(a, T, h, omega, g, n_terms, scheme, n_series)
+    I = prob.extrapolate(lambda: _radiation_raw(prob))
+    dif = prob.extrapolate(lambda: _diffraction_raw(prob, rho))
+    dif["k0"] = prob.k0
+    return {"radiation": _coefficients(prob, I, rho), "diffraction": dif,
+            "haskind": _haskind(prob, I, rho)}
 
 
 def zero_frequency_heave_force(a, *, rho=1025.0, g=9.81) -> float:

@@ -27,6 +27,12 @@ def read_reference(name: str) -> dict[str, np.ndarray]:
 
 
 @pytest.fixture(scope="session")
+def reference_table():
+    """The reader of the CSV tables in ``tests/validation/reference``."""
+    return read_reference
+
+
+@pytest.fixture(scope="session")
 def hulme_heave():
     return read_reference("hulme1982_hemisphere_heave.csv")
 

@@ -12,8 +12,6 @@ import pytest
 from wavebody.bem.solver import solve
 from wavebody.mesh.shapes import sphere
 
-from .conftest import read_reference
-
 RHO, G = 1025.0, 9.81
 NORM = RHO * 2.0 / 3.0 * np.pi
 
@@ -87,8 +85,8 @@ def test_surge_against_hulme(hemisphere_2000, hulme_surge):
         assert abs(b - b_ref) < 1e-3 + 5e-5, f"b11 at ka={ka}: {b:.5f} vs Hulme {b_ref}"
 
 
-def test_limits(hemisphere_2000):
-    lim = read_reference("hemisphere_limits.csv")
+def test_limits(hemisphere_2000, reference_table):
+    lim = reference_table("hemisphere_limits.csv")
     run = hemisphere_2000
     for mode, limit, value in zip(lim["mode"], lim["limit"], lim["value"]):
         i = 0 if "->0" in limit.replace(" ", "") else len(run["ka"]) - 1

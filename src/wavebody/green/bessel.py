@@ -44,8 +44,9 @@ Accuracy
 --------
 Measured against ``scipy.special`` on :math:`10^4` points in
 :math:`[10^{-6}, 200]` (``tests/unit/green/test_bessel.py``): absolute error
-below ~1e-15 for all four functions (and relative error ~1e-15 of the
-modulus :math:`\sqrt{J^2+Y^2}` for large :math:`x`).
+below 2.5e-15 for :math:`J_0, J_1`, below 3e-15 for :math:`Y_0, Y_1` relative
+to :math:`\max(1, |Y|)` (they are unbounded at 0), and relative error
+~1e-15 of the modulus :math:`\sqrt{J^2+Y^2}` for large :math:`x`.
 
 References
 ----------

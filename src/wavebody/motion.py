@@ -1,0 +1,155 @@
+"""Rigid-body mass matrix and the linear equations of motion (response amplitude operators).
+
+Per frequency omega and heading (DESIGN.md section 1, time factor exp(-i omega t)):
+
+    [-omega^2 (M + A(omega) + M_ext) - i omega (B(omega) + B_ext) + C + C_ext] xi = F_exc,
+
+solved for the free DOFs only (the others are held fixed, xi = 0). A singular system (a DOF with
+neither restoring force nor inertia, e.g. the static limit of a free surge motion) is solved in the
+least-squares, minimum-norm sense, so such a DOF gets a defined response (0) rather than NaN.
+At omega = 0 the response is the static one, C xi = F(0), to the long-wave limit of the
+excitation, the hydrostatic load of the incident wave (F_i = C_ij of the waterplane, i.e. the body
+rises and tilts with the surface: heave 1); at omega = inf it is 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wavebody.bem.panels import DOF_INDEX
+from wavebody.errors import WavebodyError
+
+
+def skew(r) -> np.ndarray:
+    """The matrix [r]x with [r]x v = r x v."""
+    x, y, z = np.asarray(r, dtype=float)
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def rigid_body_mass_matrix(mass: float, center_of_mass, inertia, rotation_center) -> np.ndarray:
+    """6 x 6 rigid-body mass matrix about the rotation centre.
+
+    Parameters
+    ----------
+    mass : float
+        Body mass m (kg).
+    center_of_mass : (3,) float
+        G (m).
+    inertia : (3, 3) float
+        Inertia tensor about G (kg m^2), products of inertia included with the tensor sign
+        convention (I_xy = -int x y dm); must be symmetric positive semi-definite.
+    rotation_center : (3,) float
+        c (m); rotations and moments are about c.
+
+    Returns
+    -------
+    (6, 6) float array [[m I, -m [r]x], [m [r]x, I_G + m (|r|^2 I - r r^T)]], r = G - c.
+    """
+    inertia = np.asarray(inertia, dtype=float)
+    if inertia.shape != (3, 3):
+        raise WavebodyError(f"inertia must be a 3 x 3 matrix, got shape {inertia.shape}")
+    if not np.allclose(inertia, inertia.T, rtol=1e-9, atol=1e-12 * max(np.abs(inertia).max(), 1.0)):
+        raise WavebodyError(f"inertia matrix is not symmetric: {inertia.tolist()}")
+    ev = np.linalg.eigvalsh(inertia)
+    if ev.min() < -1e-9 * max(ev.max(), 1.0):
+        raise WavebodyError(f"inertia matrix is not positive semi-definite (eigenvalues {ev.tolist()})")
+    if not (mass > 0 and np.isfinite(mass)):
+        raise WavebodyError(f"mass must be a positive number of kg, got {mass}")
+    r = np.asarray(center_of_mass, dtype=float) - np.asarray(rotation_center, dtype=float)
+    out = np.zeros((6, 6))
+    out[:3, :3] = mass * np.eye(3)
+    out[:3, 3:] = -mass * skew(r)
+    out[3:, :3] = mass * skew(r)
+    out[3:, 3:] = inertia + mass * (r @ r * np.eye(3) - np.outer(r, r))
+    return out
+
+
+def inertia_from_radii_of_gyration(mass: float, radii) -> np.ndarray:
+    """Diagonal inertia tensor m diag(rx^2, ry^2, rz^2) (kg m^2) from radii of gyration (m)."""
+    r = np.asarray(radii, dtype=float)
+    return mass * np.diag(r**2)
+
+
+def _solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve, falling back to the minimum-norm least-squares solution if singular."""
+    scale = np.abs(matrix).max()
+    if scale == 0.0:
+        return np.zeros_like(rhs)
+    cond = np.linalg.cond(matrix)
+    if np.isfinite(cond) and cond < 1e12:
+        return np.linalg.solve(matrix, rhs)
+    sol, *_ = np.linalg.lstsq(matrix, rhs, rcond=1e-12)
+    return sol
+
+
+def response_amplitude_operators(
+    omega: np.ndarray,
+    added_mass: np.ndarray,
+    damping: np.ndarray,
+    excitation: np.ndarray,
+    mass_matrix: np.ndarray,
+    stiffness: np.ndarray,
+    *,
+    dofs: tuple[str, ...],
+    free_dofs: tuple[str, ...] | None = None,
+    external_mass: np.ndarray | None = None,
+    external_damping: np.ndarray | None = None,
+    external_stiffness: np.ndarray | None = None,
+    long_wave_excitation: np.ndarray | None = None,
+) -> np.ndarray:
+    """Complex motion amplitudes xi per metre of wave amplitude (m/m, rad/m).
+
+    Parameters
+    ----------
+    omega : (n_omega,) float
+        Frequencies (rad/s), 0 and inf allowed.
+    added_mass, damping : (n_omega, n_dof, n_dof) float
+        A and B over ``dofs``.
+    excitation : (n_omega, n_dir, n_dof) complex
+        Excitation per metre of amplitude (NaN at 0 and inf is fine).
+    mass_matrix, stiffness : (6, 6) float
+        Rigid-body mass and hydrostatic-gravitational stiffness about the rotation centre.
+    dofs : tuple of str
+        DOFs of the hydrodynamic arrays.
+    free_dofs : tuple of str, optional
+        DOFs free to move (default: all of ``dofs``); the others are held fixed.
+    external_mass, external_damping, external_stiffness : (6, 6) float, optional
+        Extra matrices (moorings, power take-off).
+    long_wave_excitation : (n_dir, 6) complex, optional
+        Excitation used at omega = 0 (static response); default: the hydrostatic load of the
+        incident wave, the columns Heave, Roll, Pitch of ``stiffness`` combined as for a unit
+        rise of the water surface (F = C[:, Heave]).
+
+    Returns
+    -------
+    (n_omega, n_dir, n_dof) complex; zero for fixed DOFs.
+    """
+    idx = [DOF_INDEX[d] for d in dofs]
+    free = dofs if free_dofs is None else tuple(d for d in dofs if d in free_dofs)
+    unknown = set(free_dofs or ()) - set(dofs)
+    if unknown:
+        raise WavebodyError(f"free DOFs {sorted(unknown)} are not among the solved DOFs {list(dofs)}")
+    sel = [dofs.index(d) for d in free]
+    zero = np.zeros((6, 6))
+    m6 = mass_matrix + (zero if external_mass is None else external_mass)
+    b6 = zero if external_damping is None else external_damping
+    c6 = stiffness + (zero if external_stiffness is None else external_stiffness)
+    m = m6[np.ix_(idx, idx)]
+    be = b6[np.ix_(idx, idx)]
+    c = c6[np.ix_(idx, idx)]
+    nw, nb, nd = excitation.shape
+    out = np.zeros((nw, nb, nd), dtype=complex)
+    for iw, w in enumerate(np.asarray(omega, dtype=float)):
+        if np.isinf(w):
+            continue
+        if w == 0.0:
+            f = (stiffness[:, DOF_INDEX["Heave"]][idx][None, :] * np.ones((nb, 1))
+                 if long_wave_excitation is None else np.asarray(long_wave_excitation)[:, idx])
+            mat = c
+        else:
+            mat = -w * w * (m + added_mass[iw]) - 1j * w * (damping[iw] + be) + c
+            f = excitation[iw]
+        sub = mat[np.ix_(sel, sel)]
+        rhs = np.asarray(f, dtype=complex)[:, sel].T
+        out[iw][:, sel] = _solve(sub, rhs).T
+    return out
