@@ -2,7 +2,10 @@ PYTHON ?= python3.11
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
-export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
+# numba's cache does not see changes in the kernels a cached function inlines: key the cache
+# directory on the source of the package so that a change of any kernel recompiles everything.
+SRC_HASH := $(shell cat $$(find src -name '*.py' | sort) | md5sum | cut -c1-12)
+export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache/$(SRC_HASH)
 
 .PHONY: venv demo test validate bench clean
 

@@ -88,6 +88,7 @@ __all__ = [
     "zero_frequency_heave_force",
 ]
 
+
 def _edge_families(n_terms):
     """Edge-function families ``(nu, count)`` for ``n_terms`` functions.
 
@@ -455,16 +456,19 @@ class _Problem:
         q0, q2, Q, Nn = v.q0[:nl], v.q2[:nl], v.Q[:nl], v.Nn[:nk]
         Pi = pr0 * q0 + pr2 * q2       # int d phi_p/dr Y_l du
         if self.scheme == "plain":
-            S = np.zeros((nk + nl, nk + nl), dtype=complex)
+            # velocity rows:  A_k R_k' N_k - sum_l C_l S_l' M_kl = rhs1_k
+            # potential rows: sum_k A_k M_kl - C_l Q_l = rhs2_l
+            # the first block is diagonal: eliminate A, solve for C
             M = v.M[:nk, :nl]
-            S[np.arange(nk), np.arange(nk)] = Rp * Nn
-            S[:nk, nk:] = -M * Sp[None, :]
-            S[nk:, :nk] = M.T
-            S[np.arange(nk, nk + nl), np.arange(nk, nk + nl)] = -Q
+            ext = 1.0 / (Rp * Nn)
             rhs1 = wall + pr0 * v.g0[:nk] + pr2 * v.g2[:nk]
             rhs2 = p0 * q0 + p2 * q2 - inc * v._M0[:nl]
-            sol = np.linalg.solve(S, np.concatenate([rhs1, rhs2]))
-            return sol[:nk], sol[nk:]
+            MS = M * Sp[None, :]
+            S = ((M[1:].T * ext[1:].real) @ MS[1:] + ext[0] * np.outer(M[0], MS[0])
+                 - np.diag(Q))
+            C = np.linalg.solve(S, rhs2 - _rmul(M.T, ext * rhs1))
+            A = (rhs1 + _rmul(MS, C)) * ext
+            return A, C
 
         bs = self.basis
         E, G = bs.E[:nk], bs.G[:nl]
