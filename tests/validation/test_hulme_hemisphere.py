@@ -103,6 +103,7 @@ def test_damping_positive_and_newman_relation(hemisphere_2000):
     ka = hemisphere_2000["ka"]
     ok = (ka > 0) & np.isfinite(ka)
     assert np.all(res.radiation_damping[ok][:, [0, 1], [0, 1]] >= 0)
+    ok &= ka <= 2.0  # below the first irregular frequency (ka ~ 2.6), where the excitation is valid
     w = res.omega[ok]
     k = w**2 / G
     cg = G / (2 * w)

@@ -13,7 +13,7 @@ G = 9.81
 
 @pytest.fixture(scope="module")
 def skewed_box():
-    mesh = box(size=(2.0, 1.2, 1.0), center=(0.0, 0.0, -0.3), panels=800)
+    mesh = box(size=(2.0, 1.2, 1.0), center=(0.0, 0.0, -0.3), panels=1400, clustering=True)
     mesh = mesh.rotated_z(0.45).translated((0.35, -0.25, 0.0))
     omega = np.sqrt(np.array([0.4, 1.0, 2.0]) * G)
     return solve(mesh, omega=omega, wave_direction=[0.0, 0.7], g=G, rotation_center=(0.1, 0.05, -0.1))

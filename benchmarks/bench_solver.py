@@ -1,0 +1,173 @@
+"""Wall time per frequency and peak memory of wavebody against Capytaine on the same mesh.
+
+Each measurement runs in a fresh subprocess (so peak RSS is the solver's own), solves a sweep of
+frequencies for 6 radiating DOFs and 1 heading, and reports the median of the repeats. The
+accuracy column compares a33 with Hulme (1982) at the same frequencies for the hemisphere.
+
+Usage::
+
+    python benchmarks/bench_solver.py            # full table
+    python benchmarks/bench_solver.py --quick    # small CI-sized run
+
+Capytaine is optional (``pip install -e '.[bench]'``); without it its columns read "n/a".
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+G, RHO = 9.81, 1000.0
+
+
+def _hulme_a33(kas):
+    path = HERE.parent / "tests" / "validation" / "reference" / "hulme1982_hemisphere_heave.csv"
+    rows = [line.split(",") for line in path.read_text().splitlines() if line and not line.startswith("#")][1:]
+    ka = np.array([float(r[0]) for r in rows])
+    a33 = np.array([float(r[1]) for r in rows])
+    keep = np.isfinite(ka)
+    return np.interp(kas, ka[keep], a33[keep])
+
+
+def _mesh(case: str, panels: int):
+    from wavebody.mesh.shapes import box, sphere, vertical_cylinder
+
+    if case == "hemisphere":
+        return sphere(radius=1.0, center=(0.0, 0.0, 0.0), panels=panels)
+    if case == "cylinder":
+        return vertical_cylinder(1.0, draft=0.5, panels=panels, clustering=True)
+    if case == "barge":
+        return box(size=(4.0, 1.5, 1.0), center=(0.0, 0.0, -0.25), panels=panels).rotated_z(0.3).translated((0.2, 0.1, 0))
+    raise ValueError(case)
+
+
+def worker(args) -> dict:
+    """Run one solver on one case; print a JSON line with timings and results."""
+    import resource
+
+    mesh = _mesh(args.case, args.panels)
+    kas = np.linspace(0.2, 2.0, args.nfreq)
+    omega = np.sqrt(kas * G)
+    depth = np.inf if args.depth == "inf" else float(args.depth)
+    out = {"panels": mesh.nb_faces}
+    if args.solver == "wavebody":
+        from wavebody.bem.solver import solve
+
+        solve(mesh, omega=omega[:1], rho=RHO, g=G, water_depth=depth)  # compile / load the numba cache
+        times = []
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            res = solve(mesh, omega=omega, wave_direction=[0.0], rho=RHO, g=G, water_depth=depth)
+            times.append((time.perf_counter() - t0) / len(omega))
+        a33 = res.added_mass[:, 2, 2]
+    elif args.solver == "capytaine":
+        import capytaine as cpt
+
+        cmesh = cpt.Mesh(vertices=np.array(mesh.vertices), faces=np.array(mesh.faces))
+        body = cpt.FloatingBody(mesh=cmesh, dofs=cpt.rigid_body_dofs(rotation_center=(0, 0, 0)))
+        solver = cpt.BEMSolver()
+        cdepth = np.inf if args.depth == "inf" else depth
+
+        def problems():
+            ps = []
+            for w in omega:
+                ps += [cpt.RadiationProblem(body=body, radiating_dof=d, omega=w, rho=RHO, g=G, water_depth=cdepth)
+                       for d in body.dofs]
+                ps.append(cpt.DiffractionProblem(body=body, wave_direction=0.0, omega=w, rho=RHO, g=G,
+                                                 water_depth=cdepth))
+            return ps
+
+        times = []
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            results = solver.solve_all(problems(), progress_bar=False, _check_wavelength=False)
+            times.append((time.perf_counter() - t0) / len(omega))
+        ds = cpt.assemble_dataset(results)
+        a33 = ds["added_mass"].sel(radiating_dof="Heave", influenced_dof="Heave").values
+    elif args.solver == "lu":
+        import scipy.linalg
+
+        n = mesh.nb_faces
+        rng = np.random.default_rng(0)
+        a = rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n)) + n * np.eye(n)
+        b = rng.standard_normal((n, 7)) + 0j
+        times = []
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            scipy.linalg.lu_solve(scipy.linalg.lu_factor(a), b)
+            times.append(time.perf_counter() - t0)
+        a33 = np.full(len(kas), np.nan)
+    out["time"] = float(np.median(times))
+    out["peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    norm = RHO * 2.0 / 3.0 * np.pi
+    if args.case == "hemisphere" and args.depth == "inf":
+        out["a33_err"] = float(np.max(np.abs(np.asarray(a33) / norm / _hulme_a33(kas) - 1)))
+    print("JSON" + json.dumps(out))
+    return out
+
+
+def run(solver, case, panels, depth, nfreq, repeat):
+    cmd = [sys.executable, __file__, "--worker", solver, "--case", case, "--panels", str(panels), "--depth",
+           str(depth), "--nfreq", str(nfreq), "--repeat", str(repeat)]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    for line in proc.stdout.splitlines():
+        if line.startswith("JSON"):
+            return json.loads(line[4:])
+    msg = (proc.stderr.strip().splitlines() or ["failed"])[-1]
+    return {"error": msg[:60]}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--quick", action="store_true", help="one small case, 2 frequencies, 1 repeat")
+    p.add_argument("--worker", choices=["wavebody", "capytaine", "lu"])
+    p.add_argument("--case", default="hemisphere")
+    p.add_argument("--panels", type=int, default=500)
+    p.add_argument("--depth", default="inf")
+    p.add_argument("--nfreq", type=int, default=10)
+    p.add_argument("--repeat", type=int, default=3)
+    args = p.parse_args(argv)
+    if args.worker:
+        worker(argparse.Namespace(**{**vars(args), "solver": args.worker}))
+        return 0
+    try:
+        import capytaine  # noqa: F401
+        have_cpt = True
+    except ImportError:
+        have_cpt = False
+    if args.quick:
+        cases = [("hemisphere", 300, "inf")]
+        nfreq, repeat = 2, 1
+    else:
+        cases = [(c, n, "inf") for c in ("hemisphere", "cylinder", "barge") for n in (500, 2000)]
+        nfreq, repeat = args.nfreq, args.repeat
+    header = (f"{'case':<11}{'depth':>6}{'panels':>7} | {'wavebody s/freq':>15}{'MB':>7} | {'capytaine s/freq':>16}"
+              f"{'MB':>7} | {'ratio':>6} | {'LU floor s':>10}{'wb/LU':>6} | {'a33 err wb':>10}{'a33 err cpt':>12}")
+    print(header)
+    print("-" * len(header))
+    for case, n, depth in cases:
+        wb = run("wavebody", case, n, depth, nfreq, repeat)
+        cp = run("capytaine", case, n, depth, nfreq, repeat) if have_cpt else {"error": "n/a"}
+        lu = run("lu", case, n, depth, nfreq, repeat)
+        f = lambda d, k, fmt: (format(d[k], fmt) if k in d else "n/a")  # noqa: E731
+        ratio = f"{wb['time'] / cp['time']:.2f}" if "time" in wb and "time" in cp else "n/a"
+        over = f"{wb['time'] / lu['time']:.1f}" if "time" in wb and "time" in lu else "n/a"
+        print(f"{case:<11}{depth:>6}{wb.get('panels', n):>7} | {f(wb, 'time', '.3f'):>15}{f(wb, 'peak_mb', '.0f'):>7} | "
+              f"{f(cp, 'time', '.3f'):>16}{f(cp, 'peak_mb', '.0f'):>7} | {ratio:>6} | {f(lu, 'time', '.3f'):>10}"
+              f"{over:>6} | {f(wb, 'a33_err', '.2%'):>10}{f(cp, 'a33_err', '.2%'):>12}")
+        if "error" in wb:
+            print("  wavebody failed:", wb["error"])
+        if "error" in cp and cp["error"] != "n/a":
+            print("  capytaine failed:", cp["error"])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,793 @@
+r"""Wave part of the finite-depth free-surface Green function and its gradient.
+
+Definition and sign convention
+------------------------------
+Time factor :math:`e^{-i\omega t}`, :math:`K = \omega^2/g`, depth :math:`h`,
+propagating wavenumber :math:`k` (:math:`k\tanh kh = K`), evanescent
+wavenumbers :math:`k_n` (:math:`k_n \tan k_n h = -K`).  Field point
+:math:`\mathbf{x} = (x, y, z)`, source point
+:math:`\boldsymbol{\xi} = (\xi, \eta, \zeta)`, :math:`-h \le z, \zeta \le 0`,
+:math:`R` the horizontal distance.  The Green function of the solver is
+
+.. math::
+
+    G(\mathbf{x}, \boldsymbol{\xi}) = -\frac{1}{4\pi}\Big[\frac{1}{r}
+        + \frac{1}{r_1} + H(R, z, \zeta)\Big],
+
+:math:`r = |\mathbf{x} - \boldsymbol{\xi}|`, :math:`r_1` the distance to the
+image of :math:`\boldsymbol\xi` in :math:`z = 0`.  **This module returns
+H** (everything but :math:`1/r + 1/r_1`; it *includes* the bottom image
+:math:`1/r_2`, :math:`r_2^2 = R^2 + (z + \zeta + 2h)^2`) and its derivatives
+with respect to :math:`R`, :math:`z` and :math:`\zeta`.  The bracket
+satisfies Laplace's equation, :math:`\partial_z G = K G` on :math:`z = 0`,
+:math:`\partial_z G = 0` on :math:`z = -h`, is symmetric in
+:math:`(\mathbf x, \boldsymbol\xi)`, radiates outgoing waves, and
+:math:`H \to 2K F_{deep}(KR, -K(z+\zeta))` as :math:`h \to \infty`
+(:mod:`wavebody.green.infinite_depth`).
+
+Integral form (John 1950; Wehausen & Laitone 1960, eq. 13.18):
+
+.. math::
+
+    \frac{1}{r} + \frac{1}{r_1} + H = \frac{1}{r} + \frac{1}{r_2}
+      + 2\,\mathrm{PV}\!\!\int_0^\infty \frac{(\mu+K)e^{-\mu h}
+        \cosh\mu(z+h)\cosh\mu(\zeta+h)}{\mu\sinh\mu h - K\cosh\mu h}
+        J_0(\mu R)\,d\mu
+      + i\,\frac{2\pi k\cosh k(z+h)\cosh k(\zeta+h)}{kh + \sinh kh\cosh kh}
+        J_0(kR).
+
+(The residue term is :math:`\pi` times the residue of the integrand at
+:math:`\mu = k`, using :math:`(k+K)e^{-kh}\cosh kh = k`.)  With
+:math:`d(\mu) = (\mu - K) - (\mu + K)e^{-2\mu h}` and
+:math:`M(\mu) = (\mu+K)/d(\mu)` the integral is
+
+.. math::
+
+    \sum_{b} L(R, b),\qquad L(R, b) = \mathrm{PV}\!\!\int_0^\infty M(\mu)
+        e^{-\mu b} J_0(\mu R)\,d\mu,\qquad
+    b \in \{a_0,\ 4h - a_0,\ 2h - v,\ 2h + v\},
+
+:math:`a_0 = -(z+\zeta) \in [0, 2h]`, :math:`v = z - \zeta \in [-h, h]`.
+Only :math:`L(R, a_0)` is singular (at :math:`R = a_0 = 0`); since
+:math:`M = 1 + 2K/(\mu-K) + N` with
+:math:`N(\mu) = (\mu+K)^2 e^{-2\mu h}/((\mu-K)\,d(\mu)) = O(e^{-2\mu h})`,
+
+.. math::
+
+    L(R, a_0) = \frac{1}{r_1} + 2K\,\mathrm{Re}\,F_{deep}(KR, Ka_0) + L_s(R, a_0),
+    \qquad L_s = \mathrm{PV}\!\!\int_0^\infty N e^{-\mu a_0}J_0(\mu R)\,d\mu,
+
+and therefore
+
+.. math::
+
+    H = \frac{1}{r_2} + 2K\,\mathrm{Re}\,F_{deep}(KR, K a_0)
+        + S_1(R, a_0) + S_2(R, v) + i\,\mathrm{Im}\,H,
+
+.. math::
+
+    S_1 = L_s(R, a_0) + L(R, 4h - a_0),\qquad
+    S_2 = L(R, 2h - v) + L(R, 2h + v),
+
+two smooth functions: :math:`S_1` is analytic for
+:math:`R^2 + (a_0 + 2h)^2 \ne 0` and :math:`R^2 + (4h - a_0)^2 \ne 0`,
+:math:`S_2` is even in :math:`v` and analytic for
+:math:`R^2 + (2h \pm v)^2 \ne 0` (nearest singularity at distance
+:math:`h` from the fluid domain).
+
+John's eigenfunction series (John 1950; Newman 1985), for :math:`R > 0`:
+
+.. math::
+
+    \frac{1}{r} + \frac{1}{r_1} + H =
+      \frac{2\pi k}{kh + \sinh kh\cosh kh}\cosh k(z+h)\cosh k(\zeta+h)
+      \big[i J_0(kR) - Y_0(kR)\big]
+      + \sum_{n\ge1} \frac{4 k_n}{k_n h + \sin k_n h\cos k_n h}
+        \cos k_n(z+h)\cos k_n(\zeta+h) K_0(k_n R).
+
+Far field: :math:`H \sim C\cosh k(z+h)\cosh k(\zeta+h) H_0^{(1)}(kR)` with
+:math:`C = 2\pi i k/(kh + \sinh kh\cosh kh)` (outgoing for
+:math:`e^{-i\omega t}`); term :math:`n` of the sum decays like
+:math:`e^{-k_n R}`, :math:`k_n h > (n - 1/2)\pi`.
+
+Method
+------
+Lengths are scaled by :math:`h` (:math:`\nu = Kh`, :math:`\kappa = kh`).
+
+* :math:`R/h \ge R_s = 1` (``SERIES_RADIUS``): John's series with the terms
+  :math:`k_n R < 27` (at most 9 terms; the first omitted term is below
+  ~5e-12/h).
+* :math:`R/h < R_s`: the closed form above; :math:`F_{deep}` from the
+  deep-water table (:func:`wavebody.green.infinite_depth.wave_term`), the
+  imaginary part exactly, and :math:`S_1`, :math:`S_2` with their
+  derivatives from **per-frequency tensor Chebyshev fits** on two patches
+  in :math:`R` (:math:`[0, h/2]` in the variable :math:`R^2`, which makes the
+  even functions of :math:`R` cheaper to fit, and :math:`[h/2, h]` in
+  :math:`R`) times :math:`a_0 \in [0, 2h]` for :math:`S_1` and
+  :math:`u = v^2 \in [0, h^2]` for :math:`S_2`.
+* The fit data are computed at set-up (:func:`prepare_finite_depth`) on
+  the tensor Chebyshev grids by one composite Gauss-Legendre rule in
+  :math:`\mu` shared by all points (so the whole set-up is a few matrix
+  products).  The poles of the integrands at :math:`\mu = K` (of
+  :math:`N`) and :math:`\mu = k` are removed analytically: with
+  :math:`f(\mu) \approx c_p G_p/(\mu - p)` near a pole,
+
+  .. math::
+
+      \mathrm{PV}\!\!\int_0^\infty f\,d\mu = \int_0^\infty
+      \Big[f - \sum_p \frac{c_p G_p\,\chi_{[0,2p]}}{\mu - p}\Big] d\mu,
+
+  since :math:`\mathrm{PV}\int_0^{2p} d\mu/(\mu - p) = 0`; the breakpoints
+  include :math:`2p`, every pole is the centre of its interval, the
+  intervals are graded geometrically towards the origin (scales :math:`K`
+  and :math:`k` for small :math:`kh`), and the integrals are cut at
+  :math:`\mu h = 44`.  The rule is checked against adaptive quadrature
+  in the tests.
+
+Special points: :math:`R = 0` with :math:`z = \zeta = 0` (singular
+:math:`F_{deep}`) and :math:`R = 0` with :math:`z = \zeta = -h` (singular
+:math:`1/r_2`) are excluded; the caller integrates those singularities.
+:math:`\partial H/\partial R = 0` at :math:`R = 0`.
+
+Accuracy and range
+------------------
+Supported :math:`K h \in [10^{-4}, 10^3]` (:math:`kh` from 0.01 to 1000);
+:class:`~wavebody.errors.SolverError` outside.  Measured error (tests
+``tests/unit/green/test_finite_depth.py``): about 1e-11 in units of
+:math:`1/h`, relative to :math:`\max(h|H|, 1)`, for :math:`H` and its
+three derivatives (derivatives in units of :math:`1/h^2`).
+
+Deep-water limit: :math:`H - 2K F_{deep}` is not exponentially small in
+:math:`kh`: it is :math:`O(1/h^2)` (bottom reflection of the near field,
+roughly :math:`(|z| + |\zeta| + 1/K)/h^2`), i.e. a relative difference of
+order :math:`(1 + K|z|)/(Kh)^2` in units of :math:`K`; see the test
+``test_deep_water_limit`` for measured values.
+
+References
+----------
+F. John (1950), On the motion of floating bodies II, Comm. Pure Appl. Math.
+3, 45-101.
+J. V. Wehausen and E. V. Laitone (1960), Surface waves, Handbuch der Physik
+9, Springer, section 13.
+J. N. Newman (1985), Algorithms for the free-surface Green function, J. Eng.
+Math. 19, 57-67.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+import scipy.special as sp
+from numba import njit, prange
+
+from wavebody.errors import SolverError
+from wavebody.green.bessel import j0j1, jy01
+from wavebody.green.evanescent import evanescent_roots, propagating_root
+from wavebody.green.infinite_depth import load_deep_water_table, wave_term
+from wavebody.green.modified_bessel import k0k1
+
+__all__ = [
+    "FiniteDepthTable",
+    "prepare_finite_depth",
+    "finite_depth_term",
+    "finite_depth_term_arrays",
+    "KH_MIN",
+    "KH_MAX",
+]
+
+_JIT = dict(cache=True, fastmath=False, error_model="numpy", nogil=True)
+
+#: supported range of K h = omega^2 h / g
+KH_MIN = 1e-5
+KH_MAX = 1e3
+#: R/h beyond which John's series is used
+SERIES_RADIUS = 1.0
+#: R/h boundary between the two Chebyshev patches (R^2 variable below)
+INNER_RADIUS = 0.5
+#: series terms with k_n R < SERIES_CUT are summed
+SERIES_CUT = 27.0
+#: upper limit of the mu h integrals at set-up
+MU_MAX = 44.0
+#: Chebyshev grid sizes of the set-up fits (before truncation)
+N_R = 18
+N_A = 26
+N_U = 18
+#: truncation tolerance of the fitted coefficients (units 1/h)
+FIT_TOL = 2e-14
+#: Gauss-Legendre points per interval of the set-up rule
+N_GAUSS = 16
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(N_GAUSS)
+_GL_X.flags.writeable = False
+_GL_W.flags.writeable = False
+
+
+class FiniteDepthTable(NamedTuple):
+    """Per-frequency data of :func:`finite_depth_term`, in argument order.
+
+    Call the kernel as ``finite_depth_term(R, z, zeta, *table)``.
+
+    Attributes
+    ----------
+    K : float
+        :math:`\\omega^2/g` (1/m).
+    k : float
+        Propagating wavenumber (1/m).
+    h : float
+        Water depth (m).
+    meta : ndarray, shape (8,)
+        ``[nu = K h, kappa = k h, A, R_s, R_in, SERIES_CUT, inv_cosh_factor,
+        n_series]`` with ``A = 2 pi kappa / (kappa sech^2 kappa + tanh kappa)``
+        (dimensionless, lengths in units of h).
+    roots : ndarray, shape (n,)
+        :math:`k_n h`, increasing.
+    bn : ndarray, shape (n,)
+        :math:`4 k_n h/(k_n h + \\sin k_n h \\cos k_n h)`.
+    c1, c2 : ndarray, shape (2, 3, m_R, m_v)
+        Chebyshev coefficients (units 1/h) of :math:`S_1` (in
+        :math:`(R, a_0)`) and :math:`S_2` (in :math:`(R, v^2)`) on the two
+        R patches: ``[p, 0]`` the function, ``[p, 1]`` its derivative with
+        respect to :math:`R^2` (patch 0) or :math:`R` (patch 1), ``[p, 2]``
+        with respect to :math:`a_0` (resp. :math:`v^2`), all in units of h.
+    dmeta, dlut, drings, dcoef : ndarray
+        The deep-water table (:class:`~wavebody.green.infinite_depth.DeepWaterTable`).
+    """
+
+    K: float
+    k: float
+    h: float
+    meta: np.ndarray
+    roots: np.ndarray
+    bn: np.ndarray
+    c1: np.ndarray
+    c2: np.ndarray
+    dmeta: np.ndarray
+    dlut: np.ndarray
+    drings: np.ndarray
+    dcoef: np.ndarray
+
+
+# ----------------------------------------------------------------------------
+# set-up: quadrature of the wavenumber integrals (numpy)
+# ----------------------------------------------------------------------------
+def _d_of_mu(mu, nu):
+    r""":math:`d(\mu) = \mu(1 - e^{-2\mu}) - \nu(1 + e^{-2\mu})` (h = 1), no cancellation in the first term."""
+    e = np.exp(-2.0 * mu)
+    return -mu * np.expm1(-2.0 * mu) - nu * (1.0 + e)
+
+
+def _d_prime(mu, nu):
+    return -np.expm1(-2.0 * mu) + 2.0 * (mu + nu) * np.exp(-2.0 * mu)
+
+
+def _mu_rule(nu: float, kappa: float):
+    r"""Composite Gauss-Legendre rule on :math:`[0, \mu_{max}]` (h = 1).
+
+    Returns
+    -------
+    mu, w : ndarray
+        Nodes and weights.
+    poles : list of (p, corr)
+        The poles :math:`p` inside the range (``nu`` and ``kappa``, or one of
+        them when they are equal in floating point) and
+        ``corr = sum_j w_j chi(mu_j)/(mu_j - p) - PV``, where :math:`\chi` is
+        the indicator of the window :math:`[0, p + w_p]` and
+        :math:`PV = \log(w_p/p)` its exact principal value (windows are cut at
+        :math:`\mu_{max}`).  The window half-widths are :math:`w_p = p`, except
+        :math:`w_\nu = \nu/2` when :math:`2\nu` would fall near :math:`\kappa`;
+        beyond its window edge a pole is a singularity of the integrand, so
+        breakpoints :math:`p + 2^j w_p` grade the intervals away from it.
+    """
+    same = kappa == nu
+    poles = [p for p in ((nu,) if same else (nu, kappa)) if p < MU_MAX]
+    cluster = (not same) and len(poles) == 2 and kappa - nu < 1e-3 * nu
+    windows = {}
+    for p in poles:
+        wp = p
+        if p == nu and len(poles) == 2 and abs(2.0 * nu - kappa) < 0.3 * (kappa - nu):
+            wp = 0.5 * nu  # keep the window edge away from kappa
+        windows[p] = wp
+    bps = {0.0, MU_MAX}
+    s = 0.25 * min(nu, 1.0)
+    while s < 2.0:
+        bps.add(s)
+        s *= 2.0
+    bps.update(float(x) for x in np.arange(2.0, 8.0, 1.0))
+    bps.update(float(x) for x in np.arange(8.0, MU_MAX, 2.0))
+    # beyond its window a pole is a singularity of the remainder: grade the
+    # intervals geometrically away from the window edge
+    for p in poles:
+        j = 1
+        while p + windows[p] * j < MU_MAX:
+            bps.add(p + windows[p] * j)
+            j *= 2
+    # every pole (or the cluster of the two) at the centre of its own interval
+    if cluster:
+        centres = [(0.5 * (nu + kappa), 0.25 * min(nu, 1.0))]
+    else:
+        centres = []
+        for p in poles:
+            dp = 0.25 * min(p, 1.0)
+            if len(poles) == 2:
+                dp = min(dp, 0.4 * (kappa - nu))
+            centres.append((p, dp))
+    for c, dc in centres:
+        bps = {b for b in bps if abs(b - c) >= dc}
+    for c, dc in centres:
+        bps.update((c - dc, c + dc))
+    edges = np.array(sorted(bps))
+    edges = edges[edges <= MU_MAX]
+    a = edges[:-1]
+    b = edges[1:]
+    half = 0.5 * (b - a)
+    mid = 0.5 * (a + b)
+    mu = (mid[:, None] + half[:, None] * _GL_X[None, :]).ravel()
+    w = (half[:, None] * _GL_W[None, :]).ravel()
+    out = []
+    for p in poles:
+        top = min(p + windows[p], MU_MAX)
+        sel = mu < top
+        wp = float(np.sum(w[sel] / (mu[sel] - p)))
+        pv = math.log((top - p) / p)
+        out.append((p, wp - pv))
+    return mu, w, out
+
+
+def _residues(nu, kappa):
+    """Residues of N at nu and kappa and of M at kappa (h = 1)."""
+    dpk = float(_d_prime(np.array(kappa), nu))
+    e2 = math.exp(-2.0 * kappa)
+    res_m = (kappa + nu) / dpk
+    # N = (mu+nu)^2 e^{-2 mu} / ((mu - nu) d); kappa - nu = 2 kappa e^{-2kappa}/(1 + e^{-2kappa})
+    res_n_k = (kappa + nu) ** 2 * (1.0 + e2) / (2.0 * kappa * dpk)
+    res_n_nu = -2.0 * nu
+    return res_n_nu, res_n_k, res_m
+
+
+def _pv_tensor(jmat, jpole, coefs, emats, epoles, w, poles, residues):
+    r"""Tensor PV integrals :math:`\sum_c \int coef_c(\mu)\, J(\mu, R_i) E_c(\mu, t_l) d\mu`.
+
+    ``jmat`` (nR, nmu), ``emats[c]`` (nmu, nt), ``coefs[c]`` (nmu,),
+    ``jpole[p]`` (nR,), ``epoles[c][p]`` (nt,), ``residues[c][p]`` (float or
+    absent); pole corrections as in :func:`_mu_rule`.
+    """
+    out = np.zeros((jmat.shape[0], emats[0].shape[1]))
+    for c in range(len(coefs)):
+        out += jmat @ ((w * coefs[c])[:, None] * emats[c])
+        for ip, (p, corr) in enumerate(poles):
+            r = residues[c].get(p)
+            if r is None:
+                continue
+            out -= r * corr * np.outer(jpole[ip], epoles[c][ip])
+    return out
+
+
+def _cheb_nodes(n):
+    return np.cos(np.pi * (np.arange(n) + 0.5) / n)
+
+
+def _cheb_coefficients_2d(values):
+    """Tensor interpolation coefficients from values on first-kind Chebyshev grids."""
+    out = values
+    for axis in (0, 1):
+        n = values.shape[axis]
+        m = np.outer(np.arange(n), 2 * np.arange(n) + 1) % (4 * n)
+        basis = np.cos(np.pi * m / (2.0 * n)) * (2.0 / n)
+        basis[0] *= 0.5
+        out = np.moveaxis(np.tensordot(basis, np.moveaxis(out, axis, 0), axes=(1, 0)), 0, axis)
+    return out
+
+
+def _smooth_parts(nu, kappa, R, a0, u, inner):
+    r"""Reference :math:`S_1(R_i, a_{0l})`, :math:`S_2(R_i, u_l)` and derivatives (h = 1).
+
+    Parameters
+    ----------
+    R : ndarray (nR,)
+    a0, u : ndarray
+        Vertical variables of :math:`S_1` and :math:`S_2`.
+    inner : bool
+        Radial derivative with respect to :math:`R^2` (True) or :math:`R`.
+
+    Returns
+    -------
+    s1, s2 : ndarray, shape (3, nR, n_a0) and (3, nR, n_u)
+        Function, radial derivative, vertical derivative
+        (:math:`\partial/\partial a_0`, :math:`\partial/\partial u`).
+    """
+    mu, w, poles = _mu_rule(nu, kappa)
+    res_n_nu, res_n_k, res_m = _residues(nu, kappa)
+    pvals = np.array([p for p, _ in poles])
+    d = _d_of_mu(mu, nu)
+    mcoef = (mu + nu) / d
+    ncoef = (mu + nu) ** 2 * np.exp(-2.0 * mu) / ((mu - nu) * d)
+
+    def jparts(m):
+        x = np.outer(R, m)
+        j0 = sp.j0(x)
+        if inner:
+            xs = np.where(x > 1e-6, x, 1.0)
+            jx = np.where(x > 1e-6, sp.j1(xs) / xs, 0.5 - x * x / 16.0)
+            jd = -0.5 * m[None, :] ** 2 * jx
+        else:
+            jd = -m[None, :] * sp.j1(x)
+        return j0, jd
+
+    j0m, jdm = jparts(mu)
+    j0p, jdp = jparts(pvals) if pvals.size else (np.zeros((R.size, 0)),) * 2
+    j0p, jdp = j0p.T, jdp.T
+
+    # S1: N e^{-mu a0} + M e^{-mu (4 - a0)}
+    def e1(m):
+        ea = np.exp(-np.outer(m, a0))
+        eb = np.exp(-np.outer(m, 4.0 - a0))
+        return ea, eb, -m[:, None] * ea, m[:, None] * eb
+
+    ea, eb, dea, deb = e1(mu)
+    if pvals.size:
+        pea, peb, pdea, pdeb = e1(pvals)
+    else:
+        pea = peb = pdea = pdeb = np.zeros((0, a0.size))
+    if kappa == nu:  # one pole (kh > ~19): N's two residues merge
+        resn = {kappa: res_n_nu + res_n_k}
+    else:
+        resn = {nu: res_n_nu, kappa: res_n_k}
+    resm = {kappa: res_m}
+    s1 = np.empty((3, R.size, a0.size))
+    s1[0] = _pv_tensor(j0m, j0p, [ncoef, mcoef], [ea, eb], [pea, peb], w, poles, [resn, resm])
+    s1[1] = _pv_tensor(jdm, jdp, [ncoef, mcoef], [ea, eb], [pea, peb], w, poles, [resn, resm])
+    s1[2] = _pv_tensor(j0m, j0p, [ncoef, mcoef], [dea, deb], [pdea, pdeb], w, poles, [resn, resm])
+
+    # S2: 2 M e^{-2 mu} cosh(mu v), d/du = M e^{-2 mu} mu^2 sinh(mu v)/(mu v)
+    v = np.sqrt(u)
+
+    def e2(m):
+        x = np.outer(m, v)
+        em = np.exp(-2.0 * m)[:, None]
+        ch = 2.0 * em * np.cosh(x)
+        xs = np.where(x > 1e-8, x, 1.0)
+        shc = np.where(x > 1e-8, np.sinh(xs) / xs, 1.0 + x * x / 6.0)
+        return ch, em * (m * m)[:, None] * shc
+
+    ch, dch = e2(mu)
+    if pvals.size:
+        pch, pdch = e2(pvals)
+    else:
+        pch = pdch = np.zeros((0, u.size))
+    s2 = np.empty((3, R.size, u.size))
+    s2[0] = _pv_tensor(j0m, j0p, [mcoef], [ch], [pch], w, poles, [resm])
+    s2[1] = _pv_tensor(jdm, jdp, [mcoef], [ch], [pch], w, poles, [resm])
+    s2[2] = _pv_tensor(j0m, j0p, [mcoef], [dch], [pdch], w, poles, [resm])
+    return s1, s2
+
+
+def _truncate(c, tol):
+    """Smallest (m_R, m_v) such that all dropped coefficients are below tol."""
+    big = np.abs(c) > tol
+    rows = np.nonzero(big.any(axis=tuple(i for i in range(c.ndim) if i != c.ndim - 2)))[0]
+    cols = np.nonzero(big.any(axis=tuple(range(c.ndim - 1))))[0]
+    return int(rows[-1]) + 1 if rows.size else 1, int(cols[-1]) + 1 if cols.size else 1
+
+
+def _fit_tables(nu, kappa):
+    """Chebyshev coefficients c1, c2 (shape (2, 3, m_R, m_v)), h = 1."""
+    ta = _cheb_nodes(N_A)
+    tu = _cheb_nodes(N_U)
+    sr = _cheb_nodes(N_R)
+    a0 = ta + 1.0  # a0 in [0, 2]
+    u = 0.5 * (tu + 1.0)  # u in [0, 1]
+    c1 = np.zeros((2, 3, N_R, N_A))
+    c2 = np.zeros((2, 3, N_R, N_U))
+    # patch 0: R^2 = R_in^2 (s + 1)/2
+    r_in2 = INNER_RADIUS**2
+    R0 = np.sqrt(r_in2 * 0.5 * (sr + 1.0))
+    s1, s2 = _smooth_parts(nu, kappa, R0, a0, u, inner=True)
+    c1[0] = _cheb_coefficients_2d_stack(s1)
+    c2[0] = _cheb_coefficients_2d_stack(s2)
+    # patch 1: R = R_in + (R_s - R_in)(s + 1)/2
+    R1 = INNER_RADIUS + (SERIES_RADIUS - INNER_RADIUS) * 0.5 * (sr + 1.0)
+    s1, s2 = _smooth_parts(nu, kappa, R1, a0, u, inner=False)
+    c1[1] = _cheb_coefficients_2d_stack(s1)
+    c2[1] = _cheb_coefficients_2d_stack(s2)
+    # coefficients of derivatives with respect to the local Chebyshev variables
+    # are what the kernel needs: scale d/d(R^2) etc. to the physical ones later.
+    m1 = _truncate(c1, FIT_TOL)
+    m2 = _truncate(c2, FIT_TOL)
+    c1 = np.ascontiguousarray(c1[:, :, : max(m1[0], m2[0]), : m1[1]])
+    c2 = np.ascontiguousarray(c2[:, :, : max(m1[0], m2[0]), : m2[1]])
+    return c1, c2
+
+
+def _cheb_coefficients_2d_stack(vals):
+    return np.stack([_cheb_coefficients_2d(v) for v in vals])
+
+
+def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81) -> FiniteDepthTable:
+    r"""Per-frequency table of the finite-depth wave term.
+
+    Parameters
+    ----------
+    omega : float
+        Angular frequency (rad/s), > 0.
+    water_depth : float
+        Depth h (m), finite and > 0.
+    g : float
+        Gravity (m/s^2).
+
+    Returns
+    -------
+    FiniteDepthTable
+        Pass as ``finite_depth_term(R, z, zeta, *table)``.
+
+    Raises
+    ------
+    SolverError
+        If :math:`Kh = \omega^2 h/g` is outside ``[KH_MIN, KH_MAX]``
+        (:math:`kh \in [0.01, 1000]`), or the arguments are not finite and
+        positive.  Below, the depth is so small relative to the wavelength
+        that the fits lose accuracy; above, use the deep-water Green
+        function (the relative difference is then below ~1e-6, see the
+        module notes).
+    """
+    omega = float(omega)
+    h = float(water_depth)
+    g = float(g)
+    if not (omega > 0.0 and math.isfinite(omega)):
+        raise SolverError(f"finite-depth Green function: omega = {omega} must be positive and finite")
+    if not (h > 0.0 and math.isfinite(h)):
+        raise SolverError(f"finite-depth Green function: water_depth = {h} must be positive and finite")
+    if not (g > 0.0 and math.isfinite(g)):
+        raise SolverError(f"finite-depth Green function: g = {g} must be positive and finite")
+    K = omega * omega / g
+    nu = K * h
+    if not (KH_MIN <= nu <= KH_MAX):
+        raise SolverError(
+            f"finite-depth Green function: K h = omega^2 h / g = {nu:.6g} is outside the supported "
+            f"range [{KH_MIN:g}, {KH_MAX:g}] (k h from about 0.01 to 1000); for larger K h use the "
+            "deep-water Green function")
+    kappa = propagating_root(nu)
+    k = kappa / h
+    n_series = int(SERIES_CUT / (math.pi * SERIES_RADIUS) + 1.5)
+    xn, yn = evanescent_roots(nu, n_series)
+    bn = 4.0 * xn / (xn - np.sin(yn) * np.cos(yn))
+    e2 = math.exp(-2.0 * kappa)
+    sech2 = 4.0 * e2 / (1.0 + e2) ** 2
+    amp = 2.0 * math.pi * kappa / (kappa * sech2 + math.tanh(kappa))
+    meta = np.array([nu, kappa, amp, SERIES_RADIUS, INNER_RADIUS, SERIES_CUT,
+                     1.0 / (1.0 + e2), float(n_series)])
+    c1, c2 = _fit_tables(nu, kappa)
+    deep = load_deep_water_table()
+    return FiniteDepthTable(K, k, h, meta, np.ascontiguousarray(xn), np.ascontiguousarray(bn),
+                            c1, c2, deep.meta, deep.lut, deep.rings, deep.coef)
+
+
+# ----------------------------------------------------------------------------
+# kernel (numba)
+# ----------------------------------------------------------------------------
+@njit(**_JIT)
+def _cheb2_triple(c, p, s, t):
+    r""":math:`\sum_{ij} c[p, f, i, j] T_i(s) T_j(t)` for f = 0, 1, 2 (nested Clenshaw)."""
+    nr = c.shape[2]
+    nv = c.shape[3]
+    t2 = 2.0 * t
+    s2 = 2.0 * s
+    a1 = 0.0
+    a2 = 0.0
+    b1 = 0.0
+    b2 = 0.0
+    d1 = 0.0
+    d2 = 0.0
+    for i in range(nr - 1, -1, -1):
+        e1 = 0.0
+        e2 = 0.0
+        f1 = 0.0
+        f2 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        for j in range(nv - 1, 0, -1):
+            e0 = t2 * e1 + (c[p, 0, i, j] - e2)
+            f0 = t2 * f1 + (c[p, 1, i, j] - f2)
+            g0 = t2 * g1 + (c[p, 2, i, j] - g2)
+            e2 = e1
+            e1 = e0
+            f2 = f1
+            f1 = f0
+            g2 = g1
+            g1 = g0
+        ve = t * e1 + (c[p, 0, i, 0] - e2)
+        vf = t * f1 + (c[p, 1, i, 0] - f2)
+        vg = t * g1 + (c[p, 2, i, 0] - g2)
+        if i == 0:
+            return (s * a1 + (ve - a2), s * b1 + (vf - b2), s * d1 + (vg - d2))
+        a0 = s2 * a1 + (ve - a2)
+        b0 = s2 * b1 + (vf - b2)
+        d0 = s2 * d1 + (vg - d2)
+        a2 = a1
+        a1 = a0
+        b2 = b1
+        b1 = b0
+        d2 = d1
+        d1 = d0
+    return 0.0, 0.0, 0.0
+
+
+@njit(**_JIT)
+def _vertical(kappa, inv_c, zz):
+    r""":math:`\cosh\kappa(z+1)/\cosh\kappa` and its z derivative (h = 1)."""
+    ea = math.exp(kappa * zz)
+    eb = math.exp(-kappa * (zz + 2.0))
+    return (ea + eb) * inv_c, kappa * (ea - eb) * inv_c
+
+
+@njit(**_JIT)
+def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, dmeta, dlut, drings, dcoef):
+    r"""Finite-depth wave term :math:`H` and its derivatives.
+
+    Parameters
+    ----------
+    R : float
+        Horizontal distance (m), :math:`R \ge 0`.
+    z, zeta : float
+        Vertical coordinates of the field and source points,
+        :math:`-h \le z, \zeta \le 0`.  Not checked (inner-loop kernel);
+        excluded singular points: :math:`R = 0` with :math:`z = \zeta = 0`
+        or :math:`z = \zeta = -h`.
+    K, k, h, meta, roots, bn, c1, c2, dmeta, dlut, drings, dcoef
+        The fields of :class:`FiniteDepthTable` (``*table``).
+
+    Returns
+    -------
+    H, H_R, H_z, H_zeta : complex
+        :math:`H` (1/m) as defined in the module docstring (the bracket is
+        :math:`1/r + 1/r_1 + H`) and :math:`\partial H/\partial R`,
+        :math:`\partial H/\partial z`, :math:`\partial H/\partial\zeta`
+        (1/m^2).
+    """
+    ih = 1.0 / h
+    rr = R * ih
+    zz = z * ih
+    zt = zeta * ih
+    nu = meta[0]
+    kappa = meta[1]
+    amp = meta[2]
+    inv_c = meta[6]
+    cz, dcz = _vertical(kappa, inv_c, zz)
+    ct, dct = _vertical(kappa, inv_c, zt)
+    if rr < meta[3]:
+        a0 = -(zz + zt)
+        v = zz - zt
+        u = v * v
+        # bottom image
+        v1 = zz + zt + 2.0
+        q2 = rr * rr + v1 * v1
+        ir2 = 1.0 / math.sqrt(q2)
+        ir23 = ir2 / q2
+        # deep-water-like singular part 2 nu Re F(nu R, nu a0)
+        X = nu * rr
+        Y = nu * a0
+        F, FX = wave_term(X, Y, dmeta, dlut, drings, dcoef)
+        fr = F.real
+        fxr = FX.real
+        R0 = math.sqrt(X * X + Y * Y)
+        fy = -fr - 1.0 / R0  # Re F_Y
+        # smooth parts
+        t1 = a0 - 1.0
+        t2 = 2.0 * u - 1.0
+        if rr < meta[4]:
+            rin2 = meta[4] * meta[4]
+            s = 2.0 * rr * rr / rin2 - 1.0
+            g1, g1r, g1a = _cheb2_triple(c1, 0, s, t1)
+            g2, g2r, g2u = _cheb2_triple(c2, 0, s, t2)
+            sr = 2.0 * rr  # d(R^2)/dR
+            g1r *= sr
+            g2r *= sr
+        else:
+            s = 2.0 * (rr - meta[4]) / (meta[3] - meta[4]) - 1.0
+            g1, g1r, g1a = _cheb2_triple(c1, 1, s, t1)
+            g2, g2r, g2u = _cheb2_triple(c2, 1, s, t2)
+        bj0, bj1 = j0j1(kappa * rr)
+        im = amp * cz * ct * bj0
+        hr = ir2 + 2.0 * nu * fr + g1 + g2
+        dr = -rr * ir23 + 2.0 * nu * nu * fxr + g1r + g2r
+        dz_common = -v1 * ir23 - 2.0 * nu * nu * fy - g1a
+        dv = 2.0 * v * g2u
+        H = complex(hr, im)
+        HR = complex(dr, -amp * cz * ct * kappa * bj1)
+        HZ = complex(dz_common + dv, amp * dcz * ct * bj0)
+        HT = complex(dz_common - dv, amp * cz * dct * bj0)
+    else:
+        x = kappa * rr
+        bj0, bj1, by0, by1 = jy01(x)
+        pc = amp * cz * ct
+        hr = -pc * by0
+        hi = pc * bj0
+        dr = pc * kappa * by1
+        di = -pc * kappa * bj1
+        pz = amp * dcz * ct
+        pt = amp * cz * dct
+        hz = -pz * by0
+        hzi = pz * bj0
+        ht = -pt * by0
+        hti = pt * bj0
+        lim = meta[5] / rr
+        y1 = zz + 1.0
+        y2 = zt + 1.0
+        for n in range(roots.shape[0]):
+            xn = roots[n]
+            if xn > lim:
+                break
+            kk0, kk1 = k0k1(xn * rr)
+            a1 = xn * y1
+            a2 = xn * y2
+            c_1 = math.cos(a1)
+            c_2 = math.cos(a2)
+            s_1 = math.sin(a1)
+            s_2 = math.sin(a2)
+            b = bn[n]
+            hr += b * c_1 * c_2 * kk0
+            dr -= b * xn * c_1 * c_2 * kk1
+            hz -= b * xn * s_1 * c_2 * kk0
+            ht -= b * xn * c_1 * s_2 * kk0
+        # remove 1/r + 1/r1
+        dzm = zz - zt
+        dzp = zz + zt
+        q = rr * rr + dzm * dzm
+        q1 = rr * rr + dzp * dzp
+        ir = 1.0 / math.sqrt(q)
+        ir1 = 1.0 / math.sqrt(q1)
+        ir3 = ir / q
+        ir13 = ir1 / q1
+        hr -= ir + ir1
+        dr += rr * (ir3 + ir13)
+        hz += dzm * ir3 + dzp * ir13
+        ht += -dzm * ir3 + dzp * ir13
+        H = complex(hr, hi)
+        HR = complex(dr, di)
+        HZ = complex(hz, hzi)
+        HT = complex(ht, hti)
+    ih2 = ih * ih
+    return H * ih, HR * ih2, HZ * ih2, HT * ih2
+
+
+@njit(parallel=True, **_JIT)
+def _term_loop(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, dmeta, dlut, drings, dcoef,
+               H, HR, HZ, HT):
+    for i in prange(R.shape[0]):
+        H[i], HR[i], HZ[i], HT[i] = finite_depth_term(
+            R[i], z[i], zeta[i], K, k, h, meta, roots, bn, c1, c2, dmeta, dlut, drings, dcoef)
+
+
+def finite_depth_term_arrays(R, z, zeta, table: FiniteDepthTable):
+    """Vectorised :func:`finite_depth_term` (parallel numba loop).
+
+    Parameters
+    ----------
+    R, z, zeta : array_like
+        Broadcastable arrays, ``R >= 0``, ``-h <= z, zeta <= 0`` (checked,
+        with a tolerance of 1e-12 h on the vertical bounds, values clipped).
+    table : FiniteDepthTable
+        From :func:`prepare_finite_depth`.
+
+    Returns
+    -------
+    H, H_R, H_z, H_zeta : ndarray of complex128
+        Arrays of the broadcast shape.
+    """
+    Rb, zb, tb = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in (R, z, zeta)))
+    shape = Rb.shape
+    rf = np.ascontiguousarray(Rb).ravel()
+    zf = np.ascontiguousarray(zb).ravel()
+    tf = np.ascontiguousarray(tb).ravel()
+    h = table.h
+    if not (np.all(np.isfinite(rf)) and np.all(np.isfinite(zf)) and np.all(np.isfinite(tf))):
+        raise ValueError("finite_depth_term needs finite R, z, zeta")
+    tol = 1e-12 * h
+    if np.any(rf < 0.0) or np.any(zf > tol) or np.any(tf > tol) or np.any(zf < -h - tol) \
+            or np.any(tf < -h - tol):
+        raise ValueError("finite_depth_term needs R >= 0 and -h <= z, zeta <= 0")
+    zf = np.clip(zf, -h, 0.0)
+    tf = np.clip(tf, -h, 0.0)
+    out = [np.empty(rf.size, dtype=np.complex128) for _ in range(4)]
+    _term_loop(rf, zf, tf, *table, *out)
+    return tuple(o.reshape(shape) for o in out)
