@@ -194,7 +194,7 @@ N_R = 18
 N_A = 26
 N_U = 18
 #: truncation tolerance of the fitted coefficients (units 1/h)
-FIT_TOL = 2e-14
+FIT_TOL = 1e-12
 #: Gauss-Legendre points per interval of the set-up rule
 N_GAUSS = 16
 
@@ -224,12 +224,16 @@ class FiniteDepthTable(NamedTuple):
         :math:`k_n h`, increasing.
     bn : ndarray, shape (n,)
         :math:`4 k_n h/(k_n h + \\sin k_n h \\cos k_n h)`.
-    c1, c2 : ndarray, shape (2, 3, m_R, m_v)
+    c1a, c1b, c2a, c2b : ndarray, shape (3, m_R, m_v)
         Chebyshev coefficients (units 1/h) of :math:`S_1` (in
-        :math:`(R, a_0)`) and :math:`S_2` (in :math:`(R, v^2)`) on the two
-        R patches: ``[p, 0]`` the function, ``[p, 1]`` its derivative with
-        respect to :math:`R^2` (patch 0) or :math:`R` (patch 1), ``[p, 2]``
-        with respect to :math:`a_0` (resp. :math:`v^2`), all in units of h.
+        :math:`(R, a_0)`) and :math:`S_2` (in :math:`(R, v^2)`) on the inner
+        (``a``, variable :math:`R^2`) and outer (``b``, variable :math:`R`)
+        patch: ``[0]`` the function, ``[1]`` its derivative with respect to
+        :math:`R^2` (patch a) or :math:`R` (patch b), ``[2]`` with respect to
+        :math:`a_0` (resp. :math:`v^2`); lengths in units of h.
+    rowlen : ndarray of int64, shape (4, m)
+        Columns used in each row of ``c1a, c1b, c2a, c2b`` (trailing
+        coefficients below the fit tolerance are skipped).
     dmeta, dlut, drings, dcoef : ndarray
         The deep-water table (:class:`~wavebody.green.infinite_depth.DeepWaterTable`).
     """
@@ -240,8 +244,11 @@ class FiniteDepthTable(NamedTuple):
     meta: np.ndarray
     roots: np.ndarray
     bn: np.ndarray
-    c1: np.ndarray
-    c2: np.ndarray
+    c1a: np.ndarray
+    c1b: np.ndarray
+    c2a: np.ndarray
+    c2b: np.ndarray
+    rowlen: np.ndarray
     dmeta: np.ndarray
     dlut: np.ndarray
     drings: np.ndarray
@@ -463,40 +470,42 @@ def _smooth_parts(nu, kappa, R, a0, u, inner):
 
 
 def _truncate(c, tol):
-    """Smallest (m_R, m_v) such that all dropped coefficients are below tol."""
+    """Drop trailing rows/columns of ``c`` (shape (3, n_R, n_v)) whose entries are all below tol."""
     big = np.abs(c) > tol
-    rows = np.nonzero(big.any(axis=tuple(i for i in range(c.ndim) if i != c.ndim - 2)))[0]
-    cols = np.nonzero(big.any(axis=tuple(range(c.ndim - 1))))[0]
-    return int(rows[-1]) + 1 if rows.size else 1, int(cols[-1]) + 1 if cols.size else 1
+    rows = np.nonzero(big.any(axis=(0, 2)))[0]
+    cols = np.nonzero(big.any(axis=(0, 1)))[0]
+    mr = int(rows[-1]) + 1 if rows.size else 1
+    mv = int(cols[-1]) + 1 if cols.size else 1
+    return np.ascontiguousarray(c[:, :mr, :mv])
 
 
 def _fit_tables(nu, kappa):
-    """Chebyshev coefficients c1, c2 (shape (2, 3, m_R, m_v)), h = 1."""
+    """Chebyshev coefficients (h = 1) of S1 and S2 on the two R patches.
+
+    Returns ``(c1a, c1b, c2a, c2b, rowlen)``: four arrays of shape
+    (3, m_R, m_v) (S1 on patch 0 and 1, S2 on patch 0 and 1; function,
+    radial and vertical derivative), truncated to the coefficients above
+    ``FIT_TOL``, and ``rowlen[q, i]``, the number of columns kept in row i
+    of array q (per-row truncation, about half of the rectangle).
+    """
     ta = _cheb_nodes(N_A)
     tu = _cheb_nodes(N_U)
     sr = _cheb_nodes(N_R)
     a0 = ta + 1.0  # a0 in [0, 2]
     u = 0.5 * (tu + 1.0)  # u in [0, 1]
-    c1 = np.zeros((2, 3, N_R, N_A))
-    c2 = np.zeros((2, 3, N_R, N_U))
     # patch 0: R^2 = R_in^2 (s + 1)/2
-    r_in2 = INNER_RADIUS**2
-    R0 = np.sqrt(r_in2 * 0.5 * (sr + 1.0))
-    s1, s2 = _smooth_parts(nu, kappa, R0, a0, u, inner=True)
-    c1[0] = _cheb_coefficients_2d_stack(s1)
-    c2[0] = _cheb_coefficients_2d_stack(s2)
+    R0 = np.sqrt(INNER_RADIUS**2 * 0.5 * (sr + 1.0))
+    s1a, s2a = _smooth_parts(nu, kappa, R0, a0, u, inner=True)
     # patch 1: R = R_in + (R_s - R_in)(s + 1)/2
     R1 = INNER_RADIUS + (SERIES_RADIUS - INNER_RADIUS) * 0.5 * (sr + 1.0)
-    s1, s2 = _smooth_parts(nu, kappa, R1, a0, u, inner=False)
-    c1[1] = _cheb_coefficients_2d_stack(s1)
-    c2[1] = _cheb_coefficients_2d_stack(s2)
-    # coefficients of derivatives with respect to the local Chebyshev variables
-    # are what the kernel needs: scale d/d(R^2) etc. to the physical ones later.
-    m1 = _truncate(c1, FIT_TOL)
-    m2 = _truncate(c2, FIT_TOL)
-    c1 = np.ascontiguousarray(c1[:, :, : max(m1[0], m2[0]), : m1[1]])
-    c2 = np.ascontiguousarray(c2[:, :, : max(m1[0], m2[0]), : m2[1]])
-    return c1, c2
+    s1b, s2b = _smooth_parts(nu, kappa, R1, a0, u, inner=False)
+    coefs = [_truncate(_cheb_coefficients_2d_stack(v), FIT_TOL) for v in (s1a, s1b, s2a, s2b)]
+    rowlen = np.zeros((4, max(c.shape[1] for c in coefs)), dtype=np.int64)
+    for q, c in enumerate(coefs):
+        for i in range(c.shape[1]):
+            nz = np.nonzero((np.abs(c[:, i, :]) > FIT_TOL).any(axis=0))[0]
+            rowlen[q, i] = int(nz[-1]) + 1 if nz.size else 0
+    return (*coefs, rowlen)
 
 
 def _cheb_coefficients_2d_stack(vals):
@@ -556,60 +565,53 @@ def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81) -> F
     amp = 2.0 * math.pi * kappa / (kappa * sech2 + math.tanh(kappa))
     meta = np.array([nu, kappa, amp, SERIES_RADIUS, INNER_RADIUS, SERIES_CUT,
                      1.0 / (1.0 + e2), float(n_series)])
-    c1, c2 = _fit_tables(nu, kappa)
+    c1a, c1b, c2a, c2b, rowlen = _fit_tables(nu, kappa)
     deep = load_deep_water_table()
     return FiniteDepthTable(K, k, h, meta, np.ascontiguousarray(xn), np.ascontiguousarray(bn),
-                            c1, c2, deep.meta, deep.lut, deep.rings, deep.coef)
+                            c1a, c1b, c2a, c2b, rowlen, deep.meta, deep.lut, deep.rings, deep.coef)
 
 
 # ----------------------------------------------------------------------------
 # kernel (numba)
 # ----------------------------------------------------------------------------
 @njit(**_JIT)
-def _cheb2_triple(c, p, s, t):
-    r""":math:`\sum_{ij} c[p, f, i, j] T_i(s) T_j(t)` for f = 0, 1, 2 (nested Clenshaw)."""
-    nr = c.shape[2]
-    nv = c.shape[3]
+def _cheb_fill(buf, off, t, n):
+    r"""Store :math:`T_0(t), \dots, T_{n-1}(t)` in ``buf[off:off + n]``."""
+    buf[off] = 1.0
+    if n > 1:
+        buf[off + 1] = t
     t2 = 2.0 * t
-    s2 = 2.0 * s
-    a1 = 0.0
-    a2 = 0.0
-    b1 = 0.0
-    b2 = 0.0
-    d1 = 0.0
-    d2 = 0.0
-    for i in range(nr - 1, -1, -1):
-        e1 = 0.0
-        e2 = 0.0
-        f1 = 0.0
-        f2 = 0.0
-        g1 = 0.0
-        g2 = 0.0
-        for j in range(nv - 1, 0, -1):
-            e0 = t2 * e1 + (c[p, 0, i, j] - e2)
-            f0 = t2 * f1 + (c[p, 1, i, j] - f2)
-            g0 = t2 * g1 + (c[p, 2, i, j] - g2)
-            e2 = e1
-            e1 = e0
-            f2 = f1
-            f1 = f0
-            g2 = g1
-            g1 = g0
-        ve = t * e1 + (c[p, 0, i, 0] - e2)
-        vf = t * f1 + (c[p, 1, i, 0] - f2)
-        vg = t * g1 + (c[p, 2, i, 0] - g2)
-        if i == 0:
-            return (s * a1 + (ve - a2), s * b1 + (vf - b2), s * d1 + (vg - d2))
-        a0 = s2 * a1 + (ve - a2)
-        b0 = s2 * b1 + (vf - b2)
-        d0 = s2 * d1 + (vg - d2)
-        a2 = a1
-        a1 = a0
-        b2 = b1
-        b1 = b0
-        d2 = d1
-        d1 = d0
-    return 0.0, 0.0, 0.0
+    for j in range(2, n):
+        buf[off + j] = t2 * buf[off + j - 1] - buf[off + j - 2]
+
+
+@njit(cache=True, error_model="numpy", nogil=True, fastmath={"reassoc", "contract"})
+def _cheb2_triple(c, rowlen, q, buf, os, ov):
+    r""":math:`\sum_{ij} c[f, i, j]\, T_i(s)\, T_j(t)` for f = 0, 1, 2.
+
+    ``buf[os + i]`` holds :math:`T_i(s)` and ``buf[ov + j]`` :math:`T_j(t)`;
+    row i uses ``rowlen[q, i]`` columns.  Plain dot products (re-association
+    allowed so that they vectorise; the series are well conditioned,
+    :math:`|T| \le 1`).
+    """
+    nr = c.shape[1]
+    r0 = 0.0
+    r1 = 0.0
+    r2 = 0.0
+    for i in range(nr):
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        for j in range(rowlen[q, i]):
+            w = buf[ov + j]
+            a0 += c[0, i, j] * w
+            a1 += c[1, i, j] * w
+            a2 += c[2, i, j] * w
+        w = buf[os + i]
+        r0 += a0 * w
+        r1 += a1 * w
+        r2 += a2 * w
+    return r0, r1, r2
 
 
 @njit(**_JIT)
@@ -621,7 +623,8 @@ def _vertical(kappa, inv_c, zz):
 
 
 @njit(**_JIT)
-def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, dmeta, dlut, drings, dcoef):
+def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b,
+                      rowlen, dmeta, dlut, drings, dcoef):
     r"""Finite-depth wave term :math:`H` and its derivatives.
 
     Parameters
@@ -633,7 +636,7 @@ def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, dmeta, dlut,
         :math:`-h \le z, \zeta \le 0`.  Not checked (inner-loop kernel);
         excluded singular points: :math:`R = 0` with :math:`z = \zeta = 0`
         or :math:`z = \zeta = -h`.
-    K, k, h, meta, roots, bn, c1, c2, dmeta, dlut, drings, dcoef
+    K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b, rowlen, dmeta, dlut, drings, dcoef
         The fields of :class:`FiniteDepthTable` (``*table``).
 
     Returns
@@ -677,15 +680,27 @@ def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, dmeta, dlut,
         if rr < meta[4]:
             rin2 = meta[4] * meta[4]
             s = 2.0 * rr * rr / rin2 - 1.0
-            g1, g1r, g1a = _cheb2_triple(c1, 0, s, t1)
-            g2, g2r, g2u = _cheb2_triple(c2, 0, s, t2)
+            ns = max(c1a.shape[1], c2a.shape[1])
+            n1 = c1a.shape[2]
+            buf = np.empty(ns + n1 + c2a.shape[2])
+            _cheb_fill(buf, 0, s, ns)
+            _cheb_fill(buf, ns, t1, n1)
+            _cheb_fill(buf, ns + n1, t2, c2a.shape[2])
+            g1, g1r, g1a = _cheb2_triple(c1a, rowlen, 0, buf, 0, ns)
+            g2, g2r, g2u = _cheb2_triple(c2a, rowlen, 2, buf, 0, ns + n1)
             sr = 2.0 * rr  # d(R^2)/dR
             g1r *= sr
             g2r *= sr
         else:
             s = 2.0 * (rr - meta[4]) / (meta[3] - meta[4]) - 1.0
-            g1, g1r, g1a = _cheb2_triple(c1, 1, s, t1)
-            g2, g2r, g2u = _cheb2_triple(c2, 1, s, t2)
+            ns = max(c1b.shape[1], c2b.shape[1])
+            n1 = c1b.shape[2]
+            buf = np.empty(ns + n1 + c2b.shape[2])
+            _cheb_fill(buf, 0, s, ns)
+            _cheb_fill(buf, ns, t1, n1)
+            _cheb_fill(buf, ns + n1, t2, c2b.shape[2])
+            g1, g1r, g1a = _cheb2_triple(c1b, rowlen, 1, buf, 0, ns)
+            g2, g2r, g2u = _cheb2_triple(c2b, rowlen, 3, buf, 0, ns + n1)
         bj0, bj1 = j0j1(kappa * rr)
         im = amp * cz * ct * bj0
         hr = ir2 + 2.0 * nu * fr + g1 + g2
@@ -751,11 +766,12 @@ def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, dmeta, dlut,
 
 
 @njit(parallel=True, **_JIT)
-def _term_loop(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, dmeta, dlut, drings, dcoef,
-               H, HR, HZ, HT):
+def _term_loop(R, z, zeta, K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b, rowlen, dmeta, dlut,
+               drings, dcoef, H, HR, HZ, HT):
     for i in prange(R.shape[0]):
         H[i], HR[i], HZ[i], HT[i] = finite_depth_term(
-            R[i], z[i], zeta[i], K, k, h, meta, roots, bn, c1, c2, dmeta, dlut, drings, dcoef)
+            R[i], z[i], zeta[i], K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b, rowlen, dmeta, dlut,
+            drings, dcoef)
 
 
 def finite_depth_term_arrays(R, z, zeta, table: FiniteDepthTable):
