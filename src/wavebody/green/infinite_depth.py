@@ -327,3 +327,55 @@ def wave_term_arrays(X, Y, table: DeepWaterTable | None = None):
     FX = np.empty(xf.size, dtype=np.complex128)
     _wave_term_loop(xf, yf, table.meta, table.lut, table.rings, table.coef, F, FX)
     return F.reshape(shape), FX.reshape(shape)
+
+
+def deep_water_green(x, xi, K: float):
+    r"""Full deep-water Green function and its gradient with respect to the field point.
+
+    .. math::
+
+        G(\mathbf{x}, \boldsymbol{\xi}) = -\frac{1}{4\pi}\Big[\frac{1}{r} + \frac{1}{r_1}
+            + 2K F(KR, -K(z + \zeta))\Big],
+
+    which satisfies :math:`\nabla^2 G = \delta(\mathbf{x} - \boldsymbol{\xi})`, the free-surface
+    condition :math:`\partial G/\partial z = K G` on z = 0 and the radiation condition for the time
+    factor :math:`e^{-i\omega t}`.
+
+    Parameters
+    ----------
+    x, xi : (..., 3) float arrays
+        Field and source points (m), z <= 0, broadcast against each other, never coincident.
+    K : float
+        Deep-water wavenumber omega^2/g (1/m), > 0.
+
+    Returns
+    -------
+    G : (...) complex (1/m)
+    grad : (..., 3) complex, gradient with respect to x (1/m^2)
+    """
+    x = np.asarray(x, dtype=float)
+    xi = np.asarray(xi, dtype=float)
+    x, xi = np.broadcast_arrays(x, xi)
+    d = x - xi
+    img = x.copy()
+    img[..., 2] = -x[..., 2]
+    d1 = img - xi  # from the image of x: 1/r1 = 1/|x' - xi|
+    r = np.linalg.norm(d, axis=-1)
+    r1 = np.linalg.norm(d1, axis=-1)
+    rh = np.hypot(d[..., 0], d[..., 1])
+    big_x = (K * rh).ravel()
+    big_y = (-K * (x[..., 2] + xi[..., 2])).ravel()
+    f, fx = wave_term_arrays(big_x, big_y)
+    f = f.reshape(r.shape)
+    fx = fx.reshape(r.shape)
+    r0 = K * r1
+    g = -(1.0 / r + 1.0 / r1 + 2.0 * K * f) / (4.0 * np.pi)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ex = np.where(rh > 0, d[..., 0] / rh, 0.0)
+        ey = np.where(rh > 0, d[..., 1] / rh, 0.0)
+    grad = np.empty(r.shape + (3,), dtype=complex)
+    grad[..., 0] = -(-d[..., 0] / r**3 - d1[..., 0] / r1**3 + 2 * K * K * fx * ex) / (4 * np.pi)
+    grad[..., 1] = -(-d[..., 1] / r**3 - d1[..., 1] / r1**3 + 2 * K * K * fx * ey) / (4 * np.pi)
+    # d/dz (1/r1) with r1 = |x' - xi|, x' = (x, y, -z): + (z + zeta)/r1^3 ; wave: K (F + 1/R0)
+    grad[..., 2] = -(-d[..., 2] / r**3 + d1[..., 2] / r1**3 + 2 * K * K * (f + 1.0 / r0)) / (4 * np.pi)
+    return g, grad
