@@ -153,3 +153,25 @@ def response_amplitude_operators(
         rhs = np.asarray(f, dtype=complex)[:, sel].T
         out[iw][:, sel] = _solve(sub, rhs).T
     return out
+
+
+def rao_from_results(raw, statics, *, free_dofs=None, external_mass=None, external_damping=None,
+                     external_stiffness=None) -> np.ndarray:
+    """RAOs (n_omega, n_dir, n_dof) for the hydrodynamic results ``raw`` and the body ``statics``.
+
+    ``statics.inertia_matrix`` must be known (mass properties given); rotational DOFs need the
+    inertia (NaN entries otherwise raise).
+    """
+    if statics.inertia_matrix is None:
+        raise WavebodyError("RAOs need the mass and the centre of mass of the body")
+    idx = [DOF_INDEX[d] for d in raw.dofs]
+    sub = statics.inertia_matrix[np.ix_(idx, idx)]
+    if np.any(~np.isfinite(sub)):
+        raise WavebodyError("RAOs of rotational DOFs need the inertia (or radii of gyration) of the body")
+    mass = np.nan_to_num(statics.inertia_matrix)
+    as_arr = (lambda m: None if m is None else np.asarray(m, dtype=float))
+    return response_amplitude_operators(
+        raw.omega, raw.added_mass, raw.radiation_damping, raw.excitation_force, mass,
+        statics.hydrostatic_stiffness, dofs=tuple(raw.dofs), free_dofs=free_dofs,
+        external_mass=as_arr(external_mass), external_damping=as_arr(external_damping),
+        external_stiffness=as_arr(external_stiffness))

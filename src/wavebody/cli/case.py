@@ -97,7 +97,13 @@ class BodySpec:
     radii_of_gyration : (3,) tuple of float or None
         Radii of gyration about the centre of mass (m), instead of ``inertia``.
     dofs : tuple of str
-        Rigid-body DOFs, in the canonical order of :data:`~wavebody.bem.results.DOF_NAMES`.
+        Rigid-body DOFs, in the canonical order of :data:`~wavebody.bem.results.DOF_NAMES`; the
+        others are held fixed in the equations of motion.
+    free_floating : bool
+        Require equilibrium (mass = displaced mass, G above the centre of buoyancy); false for a
+        moored body whose moorings balance the difference.
+    external_mass, external_damping, external_stiffness : 6 x 6 tuples or None
+        Extra matrices in the equations of motion (moorings, power take-off), SI units.
     """
 
     mesh: Path | ShapeSpec
@@ -107,6 +113,10 @@ class BodySpec:
     inertia: tuple[Vector3, Vector3, Vector3] | None = None
     radii_of_gyration: Vector3 | None = None
     dofs: tuple[str, ...] = DOF_NAMES
+    free_floating: bool = True
+    external_mass: tuple[tuple[float, ...], ...] | None = None
+    external_damping: tuple[tuple[float, ...], ...] | None = None
+    external_stiffness: tuple[tuple[float, ...], ...] | None = None
 
     @property
     def effective_rotation_center(self) -> Vector3:
@@ -198,7 +208,8 @@ class Case:
 # ---------------------------------------------------------------------------------------- tables
 _SECTIONS: dict[str, tuple[str, ...]] = {
     "environment": ("depth", "rho", "g"),
-    "body": ("mesh", "mass", "center_of_mass", "rotation_center", "inertia", "radii_of_gyration", "dofs"),
+    "body": ("mesh", "mass", "center_of_mass", "rotation_center", "inertia", "radii_of_gyration", "dofs",
+             "free_floating", "external_mass", "external_damping", "external_stiffness"),
     "waves": ("omega", "period", "nu", "directions", "length_scale"),
     "solver": ("formulation", "irregular_frequency_removal", "symmetry"),
     "output": ("directory", "formats", "plots"),
@@ -472,8 +483,30 @@ def _body(source: str, table: Mapping[str, Any], base_dir: Path, env: Environmen
     radii = (_vector3(ctx, "radii_of_gyration", table["radii_of_gyration"], nonnegative=True)
              if "radii_of_gyration" in table else None)
     dofs = _dofs(ctx, table["dofs"]) if "dofs" in table else DOF_NAMES
+    free_floating = table.get("free_floating", True)
+    if not isinstance(free_floating, bool):
+        raise ctx.bad("free_floating", free_floating, "must be true or false")
+    external = {}
+    for key in ("external_mass", "external_damping", "external_stiffness"):
+        if key in table:
+            external[key] = _matrix6(ctx, key, table[key])
     return BodySpec(mesh=mesh, mass=mass, center_of_mass=com, rotation_center=rc, inertia=inertia,
-                    radii_of_gyration=radii, dofs=dofs)
+                    radii_of_gyration=radii, dofs=dofs, free_floating=free_floating,
+                    external_mass=external.get("external_mass"),
+                    external_damping=external.get("external_damping"),
+                    external_stiffness=external.get("external_stiffness"))
+
+
+def _matrix6(ctx: _Ctx, key: str, value: Any) -> tuple[tuple[float, ...], ...]:
+    """A 6 x 6 matrix of finite numbers (SI units, DOF order Surge..Yaw)."""
+    if (not isinstance(value, list) or len(value) != 6
+            or any(not isinstance(r, list) or len(r) != 6 or not all(_is_number(v) for v in r) for r in value)):
+        raise ctx.bad(key, value, "must be a 6 x 6 matrix of numbers in SI units, rows and columns in the order "
+                      "Surge, Sway, Heave, Roll, Pitch, Yaw")
+    m = np.array(value, dtype=float)
+    if not np.all(np.isfinite(m)):
+        raise ctx.bad(key, value, "must be finite")
+    return tuple(tuple(float(v) for v in r) for r in m)
 
 
 def _values(ctx: _Ctx, key: str, value: Any, unit: str) -> list[float]:

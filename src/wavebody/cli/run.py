@@ -33,7 +33,7 @@ def demo_case(output_dir: str | os.PathLike[str] = "demo_results") -> Case:
     """The demonstration case: Garrison's floating hemisphere.
 
     A sphere of radius 1 m centred on the free surface (so its immersed half is a hemisphere),
-    deep water, about 1000 panels, 15 frequencies with nu = omega^2 a / g from 0.1 to 3
+    free floating with its centre of mass at the centre, deep water, about 1000 panels, 15 frequencies with nu = omega^2 a / g from 0.1 to 3
     (a = 1 m), waves travelling along +x.
 
     Parameters
@@ -48,7 +48,9 @@ def demo_case(output_dir: str | os.PathLike[str] = "demo_results") -> Case:
     env = Environment(depth=math.inf, rho=1025.0, g=9.81)
     nu = np.linspace(0.1, 3.0, 15)
     omega = tuple(float(w) for w in np.sqrt(nu * env.g / 1.0))
-    body = BodySpec(mesh=ShapeSpec("sphere", (("radius", 1.0), ("center", (0.0, 0.0, 0.0)), ("panels", 1000))))
+    body = BodySpec(mesh=ShapeSpec("sphere", (("radius", 1.0), ("center", (0.0, 0.0, 0.0)), ("panels", 1000))),
+                    mass="displaced", center_of_mass=(0.0, 0.0, 0.0),
+                    radii_of_gyration=(0.632, 0.632, 0.632))  # sqrt(2/5) a: a solid sphere's
     return Case(environment=env, body=body, waves=Waves(omega=omega, directions=(0.0,), length_scale=1.0),
                 solver=SolverOptions(), output=Output(directory=Path(output_dir)))
 
@@ -143,7 +145,8 @@ def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, qu
     mesh = build_mesh(case.body)
     logger.info("mesh: %d panels below the free surface", mesh.nb_faces)
     raw = _solve(mesh, case, quiet=quiet)
-    ds = build_dataset(raw, length_scale=case.waves.length_scale)
+    statics, rao, motion_note = _motion(mesh, case, raw)
+    ds = build_dataset(raw, length_scale=case.waves.length_scale, statics=statics, rao=rao)
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -152,7 +155,37 @@ def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, qu
     elapsed = time.perf_counter() - start
     if not quiet:
         print(_summary(case, ds.sizes, int(raw.nb_panels), path, elapsed))
+        if motion_note:
+            print(motion_note)
     return path
+
+
+def _motion(mesh: Mesh, case: Case, raw):
+    """Hydrostatics and, when the mass properties allow, the RAOs; with a line for the summary."""
+    from wavebody.body import MassProperties, compute_statics
+    from wavebody.motion import rao_from_results
+
+    body = case.body
+    if isinstance(body.mesh, ShapeSpec) and body.mesh.kwargs.get("bottom", True) is False:
+        return None, None, "Open hull (bottom = false): no hydrostatics and no RAOs."
+    props = None
+    if body.mass is not None and body.center_of_mass is not None:
+        props = MassProperties(body.mass, body.center_of_mass,
+                               inertia=None if body.inertia is None else np.asarray(body.inertia, float),
+                               radii_of_gyration=body.radii_of_gyration)
+    statics = compute_statics(mesh, rho=case.environment.rho, g=case.environment.g,
+                              rotation_center=body.effective_rotation_center, mass_properties=props,
+                              free_floating=body.free_floating)
+    if props is None:
+        return statics, None, ("No RAOs: give [body] mass and center_of_mass (and inertia or radii_of_gyration "
+                               "for rotations) to get them.")
+    rotational = [d for d in body.dofs if d in ("Roll", "Pitch", "Yaw")]
+    if rotational and body.inertia is None and body.radii_of_gyration is None:
+        return statics, None, (f"No RAOs: the DOFs {', '.join(rotational)} need [body] inertia or "
+                               "radii_of_gyration.")
+    rao = rao_from_results(raw, statics, external_mass=body.external_mass, external_damping=body.external_damping,
+                           external_stiffness=body.external_stiffness)
+    return statics, rao, None
 
 
 def _summary(case: Case, sizes, nb_panels: int, path: Path, elapsed: float) -> str:

@@ -109,7 +109,7 @@ def _check_shapes(raw: RawResults) -> tuple[np.ndarray, np.ndarray]:
     return omega, beta
 
 
-def build_dataset(raw: RawResults, *, length_scale: float = 1.0) -> xr.Dataset:
+def build_dataset(raw: RawResults, *, length_scale: float = 1.0, statics=None, rao=None) -> xr.Dataset:
     """Assemble the results dataset (DESIGN.md section 3) from the solver's raw arrays.
 
     Parameters
@@ -118,6 +118,11 @@ def build_dataset(raw: RawResults, *, length_scale: float = 1.0) -> xr.Dataset:
         Coefficients of one body for a sweep of frequencies and headings (SI units).
     length_scale : float
         The length a (m) of the dimensionless frequency nu = omega^2 a / g; > 0.
+    statics : wavebody.body.Statics, optional
+        Adds ``hydrostatic_stiffness``, ``center_of_buoyancy``, ``disp_mass``, ``draught`` and,
+        when the mass is known, ``inertia_matrix`` and the scalar coordinate ``center_of_mass``.
+    rao : (n_omega, n_dir, n_dof) complex, optional
+        Adds ``rao`` (omega, wave_direction, radiating_dof).
 
     Returns
     -------
@@ -181,6 +186,26 @@ def build_dataset(raw: RawResults, *, length_scale: float = 1.0) -> xr.Dataset:
         "haskind_excitation_force": (load, np.asarray(raw.haskind_excitation_force, dtype=np.complex128),
                                      _attrs("haskind_excitation_force")),
     }
+    if statics is not None:
+        from wavebody.bem.panels import DOF_INDEX
+
+        idx = [DOF_INDEX[d] for d in raw.dofs]
+        static = ("influenced_dof", "radiating_dof")
+        data_vars["hydrostatic_stiffness"] = (static, np.asarray(statics.hydrostatic_stiffness)[np.ix_(idx, idx)],
+                                              _attrs("hydrostatic_stiffness"))
+        data_vars["center_of_buoyancy"] = ("space_coordinate", np.asarray(statics.center_of_buoyancy, float),
+                                           _attrs("center_of_buoyancy"))
+        data_vars["disp_mass"] = ((), float(statics.disp_mass), _attrs("disp_mass"))
+        data_vars["draught"] = ((), float(statics.draught), _attrs("draught"))
+        if statics.inertia_matrix is not None:
+            data_vars["inertia_matrix"] = (static, np.asarray(statics.inertia_matrix)[np.ix_(idx, idx)],
+                                           _attrs("inertia_matrix"))
+        if statics.center_of_mass is not None:
+            coords["center_of_mass"] = ("space_coordinate", np.asarray(statics.center_of_mass, float),
+                                        _attrs("center_of_mass"))
+    if rao is not None:
+        data_vars["rao"] = (("omega", "wave_direction", "radiating_dof"), np.asarray(rao, dtype=np.complex128),
+                            _attrs("rao"))
     attrs: dict[str, Any] = {
         "nb_panels": int(raw.nb_panels),
         "length_scale": float(length_scale),

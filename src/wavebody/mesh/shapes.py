@@ -136,6 +136,7 @@ def vertical_cylinder(
     panels: int = 1000,
     bottom: bool = True,
     clustering: bool = False,
+    preserve_area: bool = True,
 ) -> Mesh:
     """The immersed part of an upright circular cylinder (axis along z).
 
@@ -164,6 +165,11 @@ def vertical_cylinder(
     clustering : bool
         Pack the axial divisions toward the bottom corner (if ``bottom``) and the waterline or top
         corner, and the disk rings toward the rim.
+    preserve_area : bool
+        Place the rim nodes on a circle of radius a sqrt((2 pi/n) / sin(2 pi/n)) so that the
+        n-sided cross-section has exactly the area pi a^2 (exact volume and waterplane area,
+        second moments within O(n^-4)); ``False`` puts them on the circle of radius a (an
+        inscribed polygon, whose area is short by O(n^-2)).
 
     Returns
     -------
@@ -224,6 +230,8 @@ def vertical_cylinder(
     area = 2.0 * math.pi * a * height + math.pi * a * a * (int(bottom) + int(top))
     m, n_z, n_r = _best_grid(ideal, (2, 1, 1), count, area, n_target)
     n_theta = 4 * m
+    if _flag("preserve_area", preserve_area):
+        a = a * math.sqrt((2.0 * math.pi / n_theta) / math.sin(2.0 * math.pi / n_theta))
 
     ring_x, ring_y = _circle(n_theta)
     zs = z_bot + height * _spacing(n_z, start=clustering and bottom, end=clustering)

@@ -103,13 +103,17 @@ def test_floating_cylinder_area_volume_convergence():
     a, t = 1.0, 2.0
     exact_area = 2.0 * math.pi * a * t + math.pi * a * a
     exact_volume = math.pi * a * a * t
-    meshes = [vertical_cylinder(a, draft=t, panels=n) for n in (200, 800, 3200)]
+    meshes = [vertical_cylinder(a, draft=t, panels=n, preserve_area=False) for n in (200, 800, 3200)]
     area_err = [abs(m.areas.sum() - exact_area) for m in meshes]
     vol_err = [abs(m.volume - exact_volume) for m in meshes]
     for errs in (area_err, vol_err):
         for coarse, fine in zip(errs, errs[1:]):
             assert 0.15 < fine / coarse < 0.4
     assert vol_err[-1] / exact_volume < 2e-3
+    # the default area-preserving rim gives the exact volume at any resolution
+    for n in (200, 800):
+        m = vertical_cylinder(a, draft=t, panels=n)
+        assert abs(m.volume - exact_volume) < 1e-12 * exact_volume
 
 
 @pytest.mark.parametrize(
