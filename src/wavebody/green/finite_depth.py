@@ -108,21 +108,23 @@ Lengths are scaled by :math:`h` (:math:`\nu = Kh`, :math:`\kappa = kh`).
 * The fit data are computed at set-up (:func:`prepare_finite_depth`) on
   the tensor Chebyshev grids by one composite Gauss-Legendre rule in
   :math:`\mu` shared by all points (so the whole set-up is a few matrix
-  products).  The poles of the integrands at :math:`\mu = K` (of
-  :math:`N`) and :math:`\mu = k` are removed analytically: with
-  :math:`f(\mu) \approx c_p G_p/(\mu - p)` near a pole,
+  products, a few milliseconds).  The poles of the integrands at
+  :math:`\mu = K` (of :math:`N`) and :math:`\mu = k` are removed
+  analytically: with :math:`f(\mu) \approx c_p G_p/(\mu - p)` near a pole
+  and a window :math:`[0, p + w_p]`,
 
   .. math::
 
       \mathrm{PV}\!\!\int_0^\infty f\,d\mu = \int_0^\infty
-      \Big[f - \sum_p \frac{c_p G_p\,\chi_{[0,2p]}}{\mu - p}\Big] d\mu,
+      \Big[f - \sum_p \frac{c_p G_p\,\chi_{[0,p+w_p]}}{\mu - p}\Big] d\mu
+      + \sum_p c_p G_p \log\frac{w_p}{p};
 
-  since :math:`\mathrm{PV}\int_0^{2p} d\mu/(\mu - p) = 0`; the breakpoints
-  include :math:`2p`, every pole is the centre of its interval, the
-  intervals are graded geometrically towards the origin (scales :math:`K`
-  and :math:`k` for small :math:`kh`), and the integrals are cut at
-  :math:`\mu h = 44`.  The rule is checked against adaptive quadrature
-  in the tests.
+  the window edges are breakpoints, every pole is the centre of its own
+  interval, the intervals are graded geometrically towards the origin
+  (scales :math:`K` and :math:`k` for small :math:`kh`) and away from the
+  window edges, 16 Gauss points per interval, and the integrals are cut at
+  :math:`\mu h = 44`.  Coefficients below 1e-12 (units :math:`1/h`) are
+  dropped, row by row.
 
 Special points: :math:`R = 0` with :math:`z = \zeta = 0` (singular
 :math:`F_{deep}`) and :math:`R = 0` with :math:`z = \zeta = -h` (singular
@@ -131,17 +133,28 @@ Special points: :math:`R = 0` with :math:`z = \zeta = 0` (singular
 
 Accuracy and range
 ------------------
-Supported :math:`K h \in [10^{-4}, 10^3]` (:math:`kh` from 0.01 to 1000);
-:class:`~wavebody.errors.SolverError` outside.  Measured error (tests
-``tests/unit/green/test_finite_depth.py``): about 1e-11 in units of
-:math:`1/h`, relative to :math:`\max(h|H|, 1)`, for :math:`H` and its
-three derivatives (derivatives in units of :math:`1/h^2`).
+Supported :math:`K h \in [10^{-5}, 10^3]`, i.e. :math:`kh` from 0.0032 to
+1000; :class:`~wavebody.errors.SolverError` outside.  Measured error
+(``tests/unit/green/test_finite_depth.py``), in units of the depth
+(:math:`hH`, :math:`h^2 H_R`, ...) relative to :math:`\max(|\cdot|, 1)`:
+1.4e-11 for :math:`H` against adaptive quadrature of the Wehausen integral
+(1040 points, :math:`kh` = 0.01 ... 50, :math:`R \le 1.5h`), and against
+John's series (1760 points, :math:`0.25 \le R/h \le 4`, :math:`kh` =
+0.0032 ... 1000, including both points on the surface or on the bottom)
+3.5e-12 for :math:`H` and 3.6e-11 for its derivatives.
 
-Deep-water limit: :math:`H - 2K F_{deep}` is not exponentially small in
-:math:`kh`: it is :math:`O(1/h^2)` (bottom reflection of the near field,
-roughly :math:`(|z| + |\zeta| + 1/K)/h^2`), i.e. a relative difference of
-order :math:`(1 + K|z|)/(Kh)^2` in units of :math:`K`; see the test
-``test_deep_water_limit`` for measured values.
+Deep-water limit: the imaginary parts of :math:`H` and
+:math:`2K F_{deep}` differ by :math:`O(e^{-2kh})`, but the real parts
+differ by :math:`O(1/(K^3 h^3))` (bottom reflection of the non-oscillatory
+near field): over :math:`KR \le 5`, :math:`K|z|, K|\zeta| \le 2` the
+largest relative difference is 1.2e-4 at :math:`kh = 20`, 7e-6 at 50,
+2.6e-8 at 320 and 8.6e-10 at 1000.  Switching to the deep-water kernel at
+:math:`kh = 50` therefore costs about 1e-5 relative accuracy; for 1e-8 use
+this kernel up to :math:`kh \approx 500` (supported up to 1000).
+
+Cost: set-up 4-6 ms per frequency; one evaluation 0.7-1.0 us on one core
+(about 3.5x the deep-water kernel), dominated by the deep-water term and the
+two tensor Chebyshev sums (about 2 x 3 x 80 coefficients).
 
 References
 ----------
@@ -533,11 +546,9 @@ def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81) -> F
     ------
     SolverError
         If :math:`Kh = \omega^2 h/g` is outside ``[KH_MIN, KH_MAX]``
-        (:math:`kh \in [0.01, 1000]`), or the arguments are not finite and
-        positive.  Below, the depth is so small relative to the wavelength
-        that the fits lose accuracy; above, use the deep-water Green
-        function (the relative difference is then below ~1e-6, see the
-        module notes).
+        (:math:`kh \in [0.0032, 1000]`), or the arguments are not finite
+        and positive.  Above, use the deep-water Green function (relative
+        difference below 1e-9 at :math:`kh = 1000`, see the module notes).
     """
     omega = float(omega)
     h = float(water_depth)
@@ -553,7 +564,7 @@ def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81) -> F
     if not (KH_MIN <= nu <= KH_MAX):
         raise SolverError(
             f"finite-depth Green function: K h = omega^2 h / g = {nu:.6g} is outside the supported "
-            f"range [{KH_MIN:g}, {KH_MAX:g}] (k h from about 0.01 to 1000); for larger K h use the "
+            f"range [{KH_MIN:g}, {KH_MAX:g}] (k h from about 0.0032 to 1000); for larger K h use the "
             "deep-water Green function")
     kappa = propagating_root(nu)
     k = kappa / h
