@@ -152,6 +152,10 @@ def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, qu
     except OSError as exc:
         raise WavebodyError(f"cannot create the output directory {directory}: {exc.strerror or exc}") from None
     path = write_results(directory / RESULTS_FILE, ds)
+    if "csv" in case.output.formats:
+        from wavebody.io.csv_tables import write_dimensionless_csv
+
+        write_dimensionless_csv(directory / "dimensionless.csv", ds)
     elapsed = time.perf_counter() - start
     if not quiet:
         print(_summary(case, ds.sizes, int(raw.nb_panels), path, elapsed))
@@ -198,7 +202,7 @@ def _summary(case: Case, sizes, nb_panels: int, path: Path, elapsed: float) -> s
         f"on {nb_panels} panels in {elapsed:.1f} s.",
         f"Results written to {path}",
     ]
-    pending = [f for f in case.output.formats if f != "netcdf"]
+    pending = [f for f in case.output.formats if f not in ("netcdf", "csv")]
     if pending:
         lines.append(f"Not written (not available in this version): {', '.join(pending)} output.")
     if case.output.plots:
