@@ -1,13 +1,14 @@
-"""Frequency-independent influence matrices of the Rankine source and its free-surface image.
+"""Frequency-independent influence matrices of the Rankine source and its images.
 
-For collocation point x_i and panel j (flat, constant density), with x' the mirror of x in z = 0:
+For collocation point x_i and panel j (flat, constant density), with x' the mirror of x in the
+plane z = z_m (x' = (x, y, 2 z_m - z)):
 
-    S0_ij = int_j 1/|x_i - xi| dS,      S1_ij = int_j 1/|x_i' - xi| dS
-    D0_ij = int_j d/dn_xi (1/|x_i - xi|) dS,    D1_ij = the same seen from x_i'
-    K0_ij = n_i . grad_x int_j 1/|x - xi| dS,   K1_ij = n_i . grad_x int_j 1/|x' - xi| dS
+    S_ij = int_j 1/|x_i' - xi| dS
+    D_ij = int_j d/dn_xi (1/|x_i' - xi|) dS          (direct formulation)
+    K_ij = n_i . grad_x int_j 1/|x' - xi| dS          (source formulation)
 
-These are computed once per mesh and reused for every frequency of a sweep. The direct
-(potential) formulation needs S and D, the source formulation S and K.
+with no mirroring for the source itself, z_m = 0 for the free-surface image and z_m = -h for the
+sea-bed image. These are computed once per mesh and reused for every frequency of a sweep.
 """
 
 from __future__ import annotations
@@ -19,32 +20,35 @@ from wavebody.green.rankine import panel_integrals
 
 
 @njit(cache=True, parallel=True)
-def rankine_matrices(centers, normals, corners, radii, qpoints, qweights, want_d):
-    """Return (S0, S1, X0, X1): X = D (dipole) if ``want_d`` else K (normal gradient at x_i)."""
+def rankine_influence(centers, normals, corners, radii, qpoints, qweights, mirror, z_plane, want_d):
+    """Return (S, X) for the source 1/r (``mirror`` False) or its image in z = ``z_plane``.
+
+    X is the dipole matrix D if ``want_d`` else the normal-gradient matrix K.
+    """
     n = centers.shape[0]
-    s0 = np.empty((n, n))
-    s1 = np.empty((n, n))
-    x0 = np.empty((n, n))
-    x1 = np.empty((n, n))
+    s = np.empty((n, n))
+    x = np.empty((n, n))
+    sz = -1.0 if mirror else 1.0
     for i in prange(n):
         out = np.empty(5)
         px = centers[i, 0]
         py = centers[i, 1]
-        pz = centers[i, 2]
+        pz = 2.0 * z_plane - centers[i, 2] if mirror else centers[i, 2]
         nix = normals[i, 0]
         niy = normals[i, 1]
-        niz = normals[i, 2]
+        niz = normals[i, 2] * sz
         for j in range(n):
             panel_integrals(px, py, pz, corners[j], normals[j], centers[j], radii[j], qpoints[j], qweights[j], out)
-            s0[i, j] = out[0]
+            s[i, j] = out[0]
             if want_d:
-                x0[i, j] = out[4]
+                x[i, j] = out[4]
             else:
-                x0[i, j] = nix * out[1] + niy * out[2] + niz * out[3]
-            panel_integrals(px, py, -pz, corners[j], normals[j], centers[j], radii[j], qpoints[j], qweights[j], out)
-            s1[i, j] = out[0]
-            if want_d:
-                x1[i, j] = out[4]
-            else:
-                x1[i, j] = nix * out[1] + niy * out[2] - niz * out[3]
+                x[i, j] = nix * out[1] + niy * out[2] + niz * out[3]
+    return s, x
+
+
+def rankine_matrices(centers, normals, corners, radii, qpoints, qweights, want_d):
+    """(S0, S1, X0, X1): the source itself (0) and its free-surface image (1)."""
+    s0, x0 = rankine_influence(centers, normals, corners, radii, qpoints, qweights, False, 0.0, want_d)
+    s1, x1 = rankine_influence(centers, normals, corners, radii, qpoints, qweights, True, 0.0, want_d)
     return s0, s1, x0, x1

@@ -24,10 +24,11 @@ import numpy as np
 
 from wavebody.bem.linear import factor_and_solve
 from wavebody.bem.panels import PanelArrays, generalized_normals, DOF_INDEX
-from wavebody.bem.rankine_matrices import rankine_matrices
+from wavebody.bem.rankine_matrices import rankine_influence, rankine_matrices
 from wavebody.bem.results import DOF_NAMES, RawResults
 from wavebody.errors import SolverError
 from wavebody.mesh.mesh import Mesh
+from wavebody.waves.dispersion import wavenumber
 from wavebody.waves.incident import incident_gradient, incident_potential
 
 log = logging.getLogger(__name__)
@@ -62,7 +63,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     rho, g : float
         Water density (kg/m^3) and gravity (m/s^2).
     water_depth : float
-        Depth (m); only ``inf`` (deep water) is implemented so far.
+        Depth h (m) or ``inf``; in finite depth the mesh must lie in -h <= z <= 0 (it may touch the
+        sea bed: a column standing on it needs no panels there), and 0 < K h <= 1000.
     rotation_center : (3,) float
         Point about which rotations and moments are taken (m).
     dofs : sequence of str
@@ -75,13 +77,16 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     -------
     RawResults
     """
-    from wavebody.bem.wave_matrices import wave_influence
+    from wavebody.bem.wave_matrices import placeholder_finite_depth_table, wave_influence
+    from wavebody.green.finite_depth import prepare_finite_depth
     from wavebody.green.infinite_depth import load_deep_water_table
 
     if formulation not in FORMULATIONS:
         raise SolverError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
-    if not np.isinf(water_depth):
-        raise SolverError("finite water depth is not implemented yet")
+    water_depth = float(water_depth)
+    finite = np.isfinite(water_depth)
+    if not water_depth > 0:
+        raise SolverError(f"water_depth = {water_depth} m: must be positive or inf")
     bad = [d for d in dofs if d not in DOF_INDEX]
     if bad:
         raise SolverError(f"unknown DOF names {bad}; allowed: {list(DOF_NAMES)}")
@@ -92,6 +97,15 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         raise SolverError(f"frequencies must be >= 0, got {omegas[(omegas < 0) | np.isnan(omegas)][:3]}")
     if np.any(mesh.centers[:, 2] > 1e-9):
         raise SolverError(f"mesh '{mesh.name}' has panels above the free surface; clip it first")
+    if finite:
+        low = mesh.vertices[:, 2] < -water_depth * (1 + 1e-9)
+        if np.any(low):
+            i = int(np.flatnonzero(low)[0])
+            raise SolverError(f"mesh '{mesh.name}': vertex {i} at z = {mesh.vertices[i, 2]:.6g} m is below the sea "
+                              f"bed (water depth {water_depth:.6g} m)")
+        if np.any(omegas == 0.0) or np.any(np.isinf(omegas)):
+            raise SolverError("the zero- and infinite-frequency limits are available in deep water only (in finite "
+                              "depth the heave added mass grows without bound as omega -> 0)")
 
     p = PanelArrays.from_mesh(mesh)
     nrm = generalized_normals(p, rotation_center, dofs)
@@ -99,8 +113,15 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     s0, s1, x0, x1 = rankine_matrices(p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights, want_d)
     s_plus = s0 + s1
     x_plus = x0 + x1
+    if finite:
+        s2, x2 = rankine_influence(p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights, True,
+                                   -water_depth, want_d)
+        s_plus += s2
+        x_plus += x2
+        del s2, x2
     t = load_deep_water_table()
     tab = (t.meta, t.lut, t.rings, t.coef)
+    ftab_deep = placeholder_finite_depth_table()
 
     nw, nb, nd = len(omegas), len(betas), len(dofs)
     added = np.zeros((nw, nd, nd))
@@ -125,9 +146,11 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             phi = _potentials(formulation, s, x, nrm, label)
             added[iw] = -rho * (weighted.T @ phi)
             continue
-        k = w * w / g
-        s, x = wave_influence(k, p.centers, p.normals, p.areas, p.radii, p.corners, p.qpoints, p.qweights,
-                              s_plus, x_plus, want_d, tab)
+        big_k = w * w / g
+        k = float(wavenumber(w, water_depth, g))
+        ftab = tuple(prepare_finite_depth(w, water_depth, g)) if finite else ftab_deep
+        s, x = wave_influence(max(k, big_k), p.centers, p.normals, p.areas, p.radii, p.corners, p.qpoints,
+                              p.qweights, s_plus, x_plus, want_d, finite, tab, ftab)
         # Neumann data: radiation (n_j) and diffraction (-dphi_I/dn, panel-averaged over the Gauss rule)
         grads = np.stack([incident_gradient(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in betas])
         dphi_dn = np.einsum("bnqk,nk,nq->bn", grads, p.normals, p.qweights) / p.areas[None, :]
@@ -150,5 +173,5 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         omega=omegas, wave_direction=betas, dofs=dofs, added_mass=added, radiation_damping=damping,
         froude_krylov_force=fk, diffraction_force=diff, haskind_excitation_force=hask, rho=float(rho),
         g=float(g), water_depth=float(water_depth), rotation_center=np.asarray(rotation_center, float),
-        nb_panels=p.n, settings={"formulation": formulation},
+        nb_panels=p.n, settings={"formulation": formulation, "green_function": "finite_depth" if finite else "deep_water"},
     )

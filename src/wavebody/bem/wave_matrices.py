@@ -1,56 +1,97 @@
-"""Per-frequency influence matrices of the full deep-water Green function.
+"""Per-frequency influence matrices of the full free-surface Green function.
 
-    G(x, xi) = -(1/4 pi) [1/r + 1/r1 + 2 K F(X, Y)],  X = K R, Y = -K (z + zeta),
+    deep water:    G = -(1/4 pi) [1/r + 1/r1 + 2 K F(K R, -K (z + zeta))]
+    finite depth:  G = -(1/4 pi) [1/r + 1/r1 + H(R, z, zeta)],  H = 1/r2 + smooth wave part
 
-with the wave term F of :mod:`wavebody.green.infinite_depth`. The wave term is integrated over
-each source panel by a rule chosen per pair: the centroid for distant pairs, the panel's 2 x 2
-Gauss rule when the pair is close to the image point or the panel is not small against the
+with the kernels of :mod:`wavebody.green.infinite_depth` and :mod:`wavebody.green.finite_depth`.
+The Rankine terms (1/r, the free-surface image 1/r1 and, in finite depth, the sea-bed image 1/r2)
+are integrated exactly over the panels once per mesh and passed in; here only the rest is
+integrated, by a rule chosen per pair: the centroid for distant pairs, the panel's 2 x 2 Gauss
+rule when the pair is close to the free-surface image point or the panel is not small against the
 wavelength, and a 4 x 4 subdivision of the Gauss rule when the image of the collocation point is
-within a few panel radii (the logarithmic singularity of F at the free surface).
+within a few panel radii (the logarithmic singularity of the wave term at the free surface).
 """
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numba import njit, prange
 
+from wavebody.green.finite_depth import finite_depth_term, prepare_finite_depth
 from wavebody.green.infinite_depth import wave_term
 
 FOUR_PI = 4.0 * np.pi
 _G = 0.5 / np.sqrt(3.0)
 
 
+@functools.lru_cache(maxsize=1)
+def placeholder_finite_depth_table() -> tuple:
+    """A valid finite-depth table passed (unused) to the kernel in deep water (numba needs types)."""
+    return tuple(prepare_finite_depth(1.0, 10.0, 9.81))
+
+
 @njit(cache=True, inline="always")
-def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want_d, tab):
+def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want_d, finite, tab, ftab):
+    """Weighted wave-part bracket value and its normal derivative at one quadrature point."""
     dx = xi - qx
     dy = yi - qy
     rh = np.sqrt(dx * dx + dy * dy)
-    big_x = k * rh
-    big_y = -k * (zi + qz)
-    f, fx = wave_term(big_x, big_y, tab[0], tab[1], tab[2], tab[3])
-    r0 = np.sqrt(big_x * big_x + big_y * big_y)
-    vert = f + 1.0 / r0
+    if finite:
+        hh, h_r, h_z, h_zeta = finite_depth_term(rh, zi, qz, ftab[0], ftab[1], ftab[2], ftab[3], ftab[4], ftab[5],
+                                                 ftab[6], ftab[7], ftab[8], ftab[9], ftab[10], ftab[11], ftab[12],
+                                                 ftab[13], ftab[14])
+        # the sea-bed image 1/r2 is integrated exactly elsewhere: remove it here
+        dz2 = zi + qz + 2.0 * ftab[2]
+        r2 = np.sqrt(rh * rh + dz2 * dz2)
+        ir3 = 1.0 / (r2 * r2 * r2)
+        val = hh - 1.0 / r2
+        d_r = h_r + rh * ir3
+        if want_d:
+            d_v = h_zeta + dz2 * ir3
+        else:
+            d_v = h_z + dz2 * ir3
+    else:
+        big_x = k * rh
+        big_y = -k * (zi + qz)
+        f, fx = wave_term(big_x, big_y, tab[0], tab[1], tab[2], tab[3])
+        r0 = np.sqrt(big_x * big_x + big_y * big_y)
+        val = 2.0 * k * f
+        d_r = 2.0 * k * k * fx
+        d_v = 2.0 * k * k * (f + 1.0 / r0)  # d/dz = d/dzeta of F(X, -K(z + zeta))
     if rh > 0.0:
         if want_d:
-            hor = -fx * (njx * dx + njy * dy) / rh
-            nz = njz
+            hor = -d_r * (njx * dx + njy * dy) / rh
         else:
-            hor = fx * (nix * dx + niy * dy) / rh
-            nz = niz
+            hor = d_r * (nix * dx + niy * dy) / rh
     else:
         hor = 0.0
-        nz = njz if want_d else niz
-    return w * f, w * k * (hor + nz * vert)
+    nz = njz if want_d else niz
+    return w * val, w * (hor + nz * d_v)
 
 
 @njit(cache=True, parallel=True)
 def wave_influence(k, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine, x_rankine,
-                   want_d, tab):
-    """Full influence matrices at wavenumber k = omega^2/g (1/m).
+                   want_d, finite, tab, ftab):
+    """Full influence matrices at one frequency.
 
-    Returns (S, X) complex (n, n): S_ij = int_j G(x_i, xi) dS, and X_ij = int_j dG/dn_xi dS
-    (``want_d``, direct formulation) or n_i . grad_x int_j G dS (source formulation).
-    ``s_rankine`` = S0 + S1 and ``x_rankine`` = X0 + X1 are the Rankine parts.
+    Parameters
+    ----------
+    k : float
+        Largest of the deep-water and propagating wavenumbers (1/m): sets the quadrature rule.
+    s_rankine, x_rankine : (n, n) float
+        Exact panel integrals of the Rankine terms (source and images) of the bracket.
+    want_d : bool
+        Direct formulation (X = dipole matrix D) or source formulation (X = K).
+    finite : bool
+        Finite depth (``ftab``, the fields of a FiniteDepthTable) or deep water (``tab``, the
+        fields of the DeepWaterTable).
+
+    Returns
+    -------
+    (S, X) complex (n, n): S_ij = int_j G(x_i, xi) dS and X_ij = int_j dG/dn_xi dS (direct) or
+    n_i . grad_x int_j G dS (source).
     """
     n = centers.shape[0]
     s_out = np.empty((n, n), dtype=np.complex128)
@@ -75,7 +116,6 @@ def wave_influence(k, centers, normals, areas, radii, corners, qpoints, qweights
             njy = normals[j, 1]
             njz = normals[j, 2]
             if d_img < 3.0 * rj:
-                # subdivided rule on the flat bilinear panel (log singularity near the image point)
                 nsub = 4
                 for a in range(nsub):
                     for b in range(nsub):
@@ -83,9 +123,13 @@ def wave_influence(k, centers, normals, areas, radii, corners, qpoints, qweights
                             for gb in range(2):
                                 u = (a + gauss[ga]) / nsub
                                 v = (b + gauss[gb]) / nsub
-                                qx = (1 - u) * (1 - v) * corners[j, 0, 0] + u * (1 - v) * corners[j, 1, 0] + u * v * corners[j, 2, 0] + (1 - u) * v * corners[j, 3, 0]
-                                qy = (1 - u) * (1 - v) * corners[j, 0, 1] + u * (1 - v) * corners[j, 1, 1] + u * v * corners[j, 2, 1] + (1 - u) * v * corners[j, 3, 1]
-                                qz = (1 - u) * (1 - v) * corners[j, 0, 2] + u * (1 - v) * corners[j, 1, 2] + u * v * corners[j, 2, 2] + (1 - u) * v * corners[j, 3, 2]
+                                c00 = (1 - u) * (1 - v)
+                                c10 = u * (1 - v)
+                                c11 = u * v
+                                c01 = (1 - u) * v
+                                qx = c00 * corners[j, 0, 0] + c10 * corners[j, 1, 0] + c11 * corners[j, 2, 0] + c01 * corners[j, 3, 0]
+                                qy = c00 * corners[j, 0, 1] + c10 * corners[j, 1, 1] + c11 * corners[j, 2, 1] + c01 * corners[j, 3, 1]
+                                qz = c00 * corners[j, 0, 2] + c10 * corners[j, 1, 2] + c11 * corners[j, 2, 2] + c01 * corners[j, 3, 2]
                                 dux = (1 - v) * (corners[j, 1, 0] - corners[j, 0, 0]) + v * (corners[j, 2, 0] - corners[j, 3, 0])
                                 duy = (1 - v) * (corners[j, 1, 1] - corners[j, 0, 1]) + v * (corners[j, 2, 1] - corners[j, 3, 1])
                                 duz = (1 - v) * (corners[j, 1, 2] - corners[j, 0, 2]) + v * (corners[j, 2, 2] - corners[j, 3, 2])
@@ -96,19 +140,22 @@ def wave_influence(k, centers, normals, areas, radii, corners, qpoints, qweights
                                 jy = duz * dvx - dux * dvz
                                 jz = dux * dvy - duy * dvx
                                 w = 0.25 * np.sqrt(jx * jx + jy * jy + jz * jz) / (nsub * nsub)
-                                a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want_d, tab)
+                                a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k,
+                                                     want_d, finite, tab, ftab)
                                 ws += a1
                                 wx += a2
             elif d_img < 8.0 * rj or k * rj > 0.5:
                 for q in range(qweights.shape[1]):
-                    a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qpoints[j, q, 0], qpoints[j, q, 1], qpoints[j, q, 2],
-                                         qweights[j, q], njx, njy, njz, k, want_d, tab)
+                    a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qpoints[j, q, 0], qpoints[j, q, 1],
+                                         qpoints[j, q, 2], qweights[j, q], njx, njy, njz, k, want_d, finite, tab,
+                                         ftab)
                     ws += a1
                     wx += a2
             else:
-                a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, cx, cy, cz, areas[j], njx, njy, njz, k, want_d, tab)
+                a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, cx, cy, cz, areas[j], njx, njy, njz, k, want_d,
+                                     finite, tab, ftab)
                 ws += a1
                 wx += a2
-            s_out[i, j] = -(s_rankine[i, j] + 2.0 * k * ws) / FOUR_PI
-            x_out[i, j] = -(x_rankine[i, j] + 2.0 * k * wx) / FOUR_PI
+            s_out[i, j] = -(s_rankine[i, j] + ws) / FOUR_PI
+            x_out[i, j] = -(x_rankine[i, j] + wx) / FOUR_PI
     return s_out, x_out
