@@ -40,3 +40,20 @@ def hulme_heave():
 @pytest.fixture(scope="session")
 def hulme_surge():
     return read_reference("hulme1982_hemisphere_surge.csv")
+
+
+def _load_oracle():
+    """Make the semi-analytical oracle importable as ``tests_oracle_import`` (tests/ is no package)."""
+    import importlib.util
+    import sys
+
+    if "tests_oracle_import" in sys.modules:
+        return
+    path = Path(__file__).resolve().parents[1] / "oracles" / "truncated_cylinder.py"
+    spec = importlib.util.spec_from_file_location("tests_oracle_import", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["tests_oracle_import"] = module
+    spec.loader.exec_module(module)
+
+
+_load_oracle()

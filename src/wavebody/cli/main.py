@@ -59,7 +59,7 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
 
 
 def _dispatch(args: argparse.Namespace) -> int:
-    from wavebody.cli.run import demo_case, run_case
+    from wavebody.cli.run import run_case, run_demo
 
     if args.command == "run":
         from wavebody.cli.case import load_case
@@ -67,7 +67,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         case = load_case(args.case)
         run_case(case, args.output, quiet=args.quiet)
     else:
-        run_case(demo_case(args.output), args.output, quiet=args.quiet)
+        run_demo(args.output, quiet=args.quiet)
     return EXIT_OK
 
 

@@ -29,11 +29,42 @@ logger = logging.getLogger(__name__)
 RESULTS_FILE = "results.nc"
 
 
-def demo_case(output_dir: str | os.PathLike[str] = "demo_results") -> Case:
+def run_demo(output_dir: str | os.PathLike[str] = "demo_results", *, quiet: bool = False) -> Path:
+    """Garrison Part II, Figs. 2-3: the floating sphere at h/a = 10 and 1.5.
+
+    Writes ``results.nc`` (h/a = 10), ``results_h1.5.nc`` (h/a = 1.5), their dimensionless CSV
+    tables and the PNG plots ``fig2_heave.png`` and ``fig3_surge.png`` (amplitude and phase
+    against nu) into ``output_dir``; returns the directory.
+    """
+    from wavebody.io.netcdf import read_results
+
+    directory = Path(output_dir)
+    runs = {}
+    for depth, name in ((10.0, "results.nc"), (1.5, "results_h1.5.nc")):
+        case = demo_case(directory, depth=depth)
+        path = run_case(case, directory, quiet=quiet, results_name=name)
+        runs[f"h/a = {depth:g}"] = read_results(path)
+    try:
+        from wavebody.plots.rao import plot_rao_vs_nu
+    except ImportError:  # pragma: no cover - matplotlib missing
+        if not quiet:
+            print("matplotlib is not installed: no plots (pip install 'wavebody[plots]')")
+        return directory
+    plot_rao_vs_nu(runs, "Heave", directory / "fig2_heave.png",
+                   title="Floating sphere, heave (Garrison Part II, Fig. 2)")
+    plot_rao_vs_nu(runs, "Surge", directory / "fig3_surge.png",
+                   title="Floating sphere, surge (Garrison Part II, Fig. 3)")
+    if not quiet:
+        print(f"Plots written to {directory / 'fig2_heave.png'} and {directory / 'fig3_surge.png'}")
+    return directory
+
+
+def demo_case(output_dir: str | os.PathLike[str] = "demo_results", *, depth: float = 10.0) -> Case:
     """The demonstration case: Garrison's floating hemisphere.
 
     A sphere of radius 1 m centred on the free surface (so its immersed half is a hemisphere),
-    free floating with its centre of mass at the centre, deep water, about 1000 panels, 15 frequencies with nu = omega^2 a / g from 0.1 to 3
+    free floating with its centre of mass at the centre, water depth ``depth`` (m; the paper uses
+    h/a = 10 and 1.5), about 1000 panels, 20 frequencies with nu = omega^2 a / g from 0.1 to 2
     (a = 1 m), waves travelling along +x.
 
     Parameters
@@ -45,14 +76,14 @@ def demo_case(output_dir: str | os.PathLike[str] = "demo_results") -> Case:
     -------
     Case
     """
-    env = Environment(depth=math.inf, rho=1025.0, g=9.81)
-    nu = np.linspace(0.1, 3.0, 15)
+    env = Environment(depth=depth, rho=1025.0, g=9.81)
+    nu = np.linspace(0.1, 2.0, 20)
     omega = tuple(float(w) for w in np.sqrt(nu * env.g / 1.0))
     body = BodySpec(mesh=ShapeSpec("sphere", (("radius", 1.0), ("center", (0.0, 0.0, 0.0)), ("panels", 1000))),
                     mass="displaced", center_of_mass=(0.0, 0.0, 0.0),
                     radii_of_gyration=(0.632, 0.632, 0.632))  # sqrt(2/5) a: a solid sphere's
     return Case(environment=env, body=body, waves=Waves(omega=omega, directions=(0.0,), length_scale=1.0),
-                solver=SolverOptions(), output=Output(directory=Path(output_dir)))
+                solver=SolverOptions(), output=Output(directory=Path(output_dir), formats=("netcdf", "csv")))
 
 
 def build_mesh(body: BodySpec) -> Mesh:
@@ -115,7 +146,8 @@ def _solve(mesh: Mesh, case: Case, *, quiet: bool):
     return solve(mesh, **kwargs)
 
 
-def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, quiet: bool = False) -> Path:
+def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, quiet: bool = False,
+             results_name: str = RESULTS_FILE) -> Path:
     """Solve a case and write its results dataset.
 
     Parameters
@@ -151,11 +183,11 @@ def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, qu
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise WavebodyError(f"cannot create the output directory {directory}: {exc.strerror or exc}") from None
-    path = write_results(directory / RESULTS_FILE, ds)
+    path = write_results(directory / results_name, ds)
     if "csv" in case.output.formats:
         from wavebody.io.csv_tables import write_dimensionless_csv
 
-        write_dimensionless_csv(directory / "dimensionless.csv", ds)
+        write_dimensionless_csv(directory / (Path(results_name).stem + "_dimensionless.csv"), ds)
     elapsed = time.perf_counter() - start
     if not quiet:
         print(_summary(case, ds.sizes, int(raw.nb_panels), path, elapsed))

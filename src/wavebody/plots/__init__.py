@@ -1,0 +1,1 @@
+"""Matplotlib figures of the results (imported lazily; matplotlib is an optional dependency)."""
