@@ -21,10 +21,10 @@ demo: $(STAMP)
 	$(VENV)/bin/wavebody demo -o demo_results
 
 test: $(STAMP)
-	$(PY) -m pytest -n 2 -q
+	$(PY) -m pytest -n 2 --dist loadfile -q
 
 validate: $(STAMP)
-	$(PY) -m pytest -n 2 -q -m slow
+	$(PY) -m pytest -n 2 --dist loadfile -q -m slow
 
 bench: $(STAMP)
 	$(PY) -m pip install --quiet -e '.[bench]'

@@ -147,7 +147,9 @@ def test_run_writes_results_and_summary(tmp_path, monkeypatch, capsys):
     path = tmp_path / "out" / "results.nc"
     assert path.is_file()
     assert "Solved 2 frequencies" in out and "2 DOFs" in out and str(path) in out
-    assert "csv" in out  # says what it did not write
+    assert (tmp_path / "out" / "results_dimensionless.csv").is_file()
+    header = (tmp_path / "out" / "results_dimensionless.csv").read_text().splitlines()[0].split(",")
+    assert header[:3] == ["nu", "omega", "beta_deg"] and "M_11" in header and "N_33" in header
     ds = read_results(path)
     assert list(ds.radiating_dof.values) == ["Surge", "Heave"]
     np.testing.assert_allclose(ds.omega.values, [0.8, 1.6])
@@ -178,10 +180,12 @@ def test_demo_case():
     case = demo_case()
     assert case.body.mesh.shape == "sphere" and case.body.mesh.kwargs["radius"] == 1.0
     assert case.body.mesh.kwargs["panels"] == 1000
-    assert case.environment.depth == np.inf
+    assert case.environment.depth == 10.0  # Garrison's h/a = 10 (the demo also runs h/a = 1.5)
+    assert demo_case(depth=1.5).environment.depth == 1.5
+    assert case.body.mass == "displaced" and case.body.center_of_mass == (0.0, 0.0, 0.0)
     nu = np.array(case.waves.omega) ** 2 * case.waves.length_scale / case.environment.g
     assert 10 <= nu.size <= 20
-    assert nu.min() == pytest.approx(0.1) and nu.max() == pytest.approx(3.0)
+    assert nu.min() == pytest.approx(0.1) and nu.max() == pytest.approx(2.0)
     assert case.waves.directions == (0.0,)
     assert case.output.directory == Path("demo_results")
 
@@ -191,6 +195,9 @@ def test_demo_command_with_synthetic_solver(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     assert main(["demo"]) == 0
     assert (tmp_path / "demo_results" / "results.nc").is_file()
+    assert (tmp_path / "demo_results" / "results_h1.5.nc").is_file()
+    assert (tmp_path / "demo_results" / "fig2_heave.png").stat().st_size > 10_000
+    assert (tmp_path / "demo_results" / "fig3_surge.png").stat().st_size > 10_000
     assert main(["demo", "-o", "d2", "-q"]) == 0
     assert (tmp_path / "d2" / "results.nc").is_file()
 
