@@ -1,4 +1,4 @@
-"""Free-floating and submerged spheres in deep water (Garrison Part II, Figs. 2-5 limits)."""
+"""Free-floating and submerged spheres (Garrison Part II, Figs. 2-5): deep water, h/a = 10 and 1.5."""
 
 from __future__ import annotations
 
@@ -13,27 +13,34 @@ from wavebody.motion import rao_from_results
 RHO, G = 1025.0, 9.81
 
 
-def _rao(mesh, nu, *, cog, radii=(0.6, 0.6, 0.6)):
+def _rao(mesh, nu, *, cog, radii=(0.6, 0.6, 0.6), depth=np.inf):
     omega = np.sqrt(np.asarray(nu) * G)
-    raw = solve(mesh, omega=omega, wave_direction=[0.0], rho=RHO, g=G, rotation_center=cog)
+    raw = solve(mesh, omega=omega, wave_direction=[0.0], rho=RHO, g=G, rotation_center=cog, water_depth=depth)
     st = compute_statics(mesh, rho=RHO, g=G, rotation_center=cog,
                          mass_properties=MassProperties("displaced", cog, radii_of_gyration=radii))
     return raw, st, rao_from_results(raw, st)[:, 0, :]
 
 
-@pytest.fixture(scope="module")
-def floating_hemisphere():
+@pytest.fixture(scope="module", params=[np.inf, 10.0, 1.5], ids=lambda h: f"h={h}")
+def floating_hemisphere(request):
+    depth = request.param
     nu = np.concatenate([[0.02, 0.05], np.linspace(0.6, 1.6, 21)])
     mesh = sphere(radius=1.0, panels=800)
-    return (nu,) + _rao(mesh, nu, cog=(0.0, 0.0, 0.0))
+    return (nu,) + _rao(mesh, nu, cog=(0.0, 0.0, 0.0), depth=depth)
 
 
 def test_long_waves_heave_and_surge_follow_the_water(floating_hemisphere):
     nu, raw, st, xi = floating_hemisphere
-    # heave -> 1 with phase 0; surge -> the particle excursion i (amplitude 1, phase +pi/2)
+    # heave -> 1 with phase 0 at every depth
     assert abs(xi[0, 2] - 1.0) < 0.01
     assert abs(np.angle(xi[0, 2])) < 0.02
-    assert abs(abs(xi[0, 0]) - 1.0) < 0.03
+    # surge -> the horizontal particle excursion at the surface, i / tanh(kh): amplitude 1 in deep
+    # water, phase +pi/2
+    from wavebody.waves.dispersion import wavenumber
+
+    k = wavenumber(raw.omega[0], raw.water_depth, G)
+    excursion = 1.0 if np.isinf(raw.water_depth) else 1.0 / np.tanh(k * raw.water_depth)
+    assert abs(abs(xi[0, 0]) / excursion - 1.0) < 0.03
     assert abs(np.angle(xi[0, 0]) - np.pi / 2) < 0.05
     # the sphere has no pitch excitation nor restoring about its centre: pitch stays ~0, not NaN
     assert np.all(np.isfinite(xi)) and np.abs(xi[:, 4]).max() < 1e-2
