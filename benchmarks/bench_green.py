@@ -18,7 +18,8 @@ Usage::
     python benchmarks/bench_green.py --quick    # about 10 s
 
 The timing loops are serial numba loops (one core); ``numba.set_num_threads(1)`` is also set.
-Each timing is the best of several repeats.
+Each timing is the best of several repeats, deep and finite interleaved (robust against
+load from other processes).
 """
 
 from __future__ import annotations
@@ -75,9 +76,9 @@ def bem_points(n, h, seed=0):
 def _best(fn, repeats):
     best = math.inf
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.thread_time() - t0)
     return best
 
 
@@ -86,8 +87,8 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="fewer points and repeats (~10 s)")
     args = ap.parse_args(argv)
     numba.set_num_threads(1)
-    n = 200_000 if args.quick else 1_000_000
-    repeats = 3 if args.quick else 5
+    n = 100_000 if args.quick else 400_000
+    repeats = 7 if args.quick else 15
     h = 10.0
     deep = load_deep_water_table()
     print(f"points per kh: {n}, best of {repeats}, one core (numba threads = {numba.get_num_threads()})")
@@ -104,8 +105,11 @@ def main(argv=None):
         R, z, zeta = bem_points(n, h, seed=int(kh * 100))
         _loop_deep(R[:10], z[:10], zeta[:10], K, *deep)  # compile / load from cache
         _loop_finite(R[:10], z[:10], zeta[:10], tab)
-        td = _best(lambda: _loop_deep(R, z, zeta, K, *deep), repeats)
-        tf = _best(lambda: _loop_finite(R, z, zeta, tab), repeats)
+        # interleaved repeats, best of each: robust against load from other processes
+        td = tf = math.inf
+        for _ in range(repeats):
+            td = min(td, _best(lambda: _loop_deep(R, z, zeta, K, *deep), 1))
+            tf = min(tf, _best(lambda: _loop_finite(R, z, zeta, tab), 1))
         ratios.append(tf / td)
         print(f"{kh:5.1f} {n / td / 1e6:13.2f} {n / tf / 1e6:15.2f} {td / n * 1e9:8.0f} "
               f"{tf / n * 1e9:10.0f} {tf / td:6.2f} {setup * 1e3:10.2f}")

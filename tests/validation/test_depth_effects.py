@@ -14,7 +14,8 @@ RHO, G = 1025.0, 9.81
 
 @pytest.mark.parametrize("h", [1.0, 2.0, 5.0])
 def test_maccamy_fuchs_bottom_mounted_cylinder(h):
-    """|F_x| within 0.5 %, phase within 0.5 degree, overturning moment within 1 % (about 1500 panels)."""
+    """|F_x| within 0.5 %, phase within 0.5 degree, |overturning moment| within 1 % and its phase within 1
+    degree (about 1500 panels, irregular-frequency removal on as by default)."""
     mesh = vertical_cylinder(1.0, draft=h, panels=1500, bottom=False, clustering=True)
     assert 1300 <= mesh.nb_faces <= 1700
     ka = np.array([0.1, 0.5, 1.0, 2.0, 3.0])
@@ -28,7 +29,8 @@ def test_maccamy_fuchs_bottom_mounted_cylinder(h):
     got_m = res.excitation_force[:, 0, 1]
     np.testing.assert_array_less(np.abs(np.abs(got_f) / np.abs(fx) - 1), 5e-3)
     np.testing.assert_array_less(np.abs(np.degrees(np.angle(got_f / fx))), 0.5)
-    np.testing.assert_array_less(np.abs(got_m / m0 - 1), 1e-2)
+    np.testing.assert_array_less(np.abs(np.abs(got_m) / np.abs(m0) - 1), 1e-2)
+    np.testing.assert_array_less(np.abs(np.degrees(np.angle(got_m / m0))), 1.0)
 
 
 @pytest.fixture(scope="module")

@@ -15,19 +15,23 @@ from wavebody.mesh.shapes import sphere
 RHO, G = 1025.0, 9.81
 NORM = RHO * 2.0 / 3.0 * np.pi
 
-# Irregular frequencies of the hemisphere (no lid yet; removal is a later issue). Scanning
-# ka in [2, 10] shows the Haskind-vs-direct residual spiking near ka = 2.6, 5.5, 8.6 (heave, m = 0)
-# and ka = 4.0, 7.05, 10.1 (surge, m = 1). Hulme's tabulated points inside those bands are skipped
-# here, and the test checks that our own Haskind residual flags each of them (> 1 %).
-SKIPPED_HEAVE_KA: tuple[float, ...] = (2.5,)
-SKIPPED_SURGE_KA: tuple[float, ...] = (4.0, 7.0, 10.0)
+# Irregular frequencies of the hemisphere: without a lid the Haskind-vs-direct residual spikes
+# near ka = 2.6, 5.5, 8.6 (heave, m = 0) and ka = 4.0, 7.05, 10.1 (surge, m = 1), and Hulme's
+# points at ka = 2.5 (heave) and 4, 7, 10 (surge damping) fall in those bands (errors up to 13 %).
+# The solver removes them by default (a lid on the interior waterplane); test_irregular_frequency
+# _removal shows both sides. One point is still skipped: b11 at ka = 7.0, 0.05 from the surge
+# irregular frequency, is 1.07 % above Hulme at 1936 panels with the lid (13 % without), just
+# over the 1 % floor; it converges to +0.8 % at 4096 panels (tools/hulme_table.py).
+SKIPPED_HEAVE_KA: tuple[float, ...] = ()
+SKIPPED_SURGE_KA: tuple[float, ...] = (7.0,)
 
 
-def _run(panels, kas, dofs=("Surge", "Heave"), formulation="direct"):
+def _run(panels, kas, dofs=("Surge", "Heave"), formulation="direct", removal=True):
     mesh = sphere(radius=1.0, center=(0.0, 0.0, 0.0), panels=panels)
     kas = np.asarray(kas, dtype=float)
     omega = np.sqrt(kas * G)
-    res = solve(mesh, omega=omega, wave_direction=[0.0], rho=RHO, g=G, dofs=dofs, formulation=formulation)
+    res = solve(mesh, omega=omega, wave_direction=[0.0], rho=RHO, g=G, dofs=dofs, formulation=formulation,
+                irregular_frequency_removal=removal)
     w = np.where(np.isfinite(omega) & (omega > 0), omega, 1.0)
     a = np.stack([res.added_mass[:, i, i] for i in range(len(dofs))], axis=1) / NORM
     b = np.stack([res.radiation_damping[:, i, i] for i in range(len(dofs))], axis=1) / (NORM * w[:, None])
@@ -74,7 +78,8 @@ def test_surge_against_hulme(hemisphere_2000, hulme_surge):
             continue
         i = _lookup(run, ka)
         a, b = run["a11"][i], run["b11"][i]
-        if ka in SKIPPED_SURGE_KA:
+        if ka in SKIPPED_SURGE_KA:  # the 1e-3 absolute bound still holds there
+            assert abs(b - b_ref) < 1e-3 + 5e-5, f"b11 at ka={ka}: {b:.5f} vs Hulme {b_ref}"
             continue
         if ka <= 2.0:
             assert abs(a / a_ref - 1) < 5e-3, f"a11 at ka={ka}: {a:.5f} vs Hulme {a_ref}"
@@ -131,13 +136,24 @@ def test_haskind_equals_direct_excitation(hemisphere_2000):
     assert rel[ok].max() < 5e-3, f"Haskind vs direct: worst relative difference {rel[ok].max():.2e}"
 
 
-def test_skipped_points_are_flagged_by_haskind(hemisphere_2000):
-    """Every skipped Hulme point is inside an irregular-frequency band that the residual shows."""
-    rel = _haskind_residual(hemisphere_2000)
-    for ka in SKIPPED_HEAVE_KA:
-        assert rel[_lookup(hemisphere_2000, ka), 1] > 1e-2
-    for ka in SKIPPED_SURGE_KA:
-        assert rel[_lookup(hemisphere_2000, ka), 0] > 1e-2
+def test_irregular_frequency_removal():
+    """Without the lid the residual spikes at the irregular frequencies; with it the results are smooth."""
+    kas = np.array([2.0, 2.6, 3.2, 3.7, 4.05, 4.4])
+    res0, a0, b0, _ = _run(500, kas, removal=False)
+    res1, a1, b1, _ = _run(500, kas, removal=True)
+    r0 = np.abs(res0.haskind_excitation_force[:, 0] / res0.excitation_force[:, 0] - 1)
+    r1 = np.abs(res1.haskind_excitation_force[:, 0] / res1.excitation_force[:, 0] - 1)
+    assert r0[1, 1] > 3e-2 and r0[4, 0] > 3e-2  # heave near 2.6, surge near 4.0 flagged
+    assert r1[:, 0].max() < 1e-2 and r1[:, 1].max() < 3e-2
+    assert r0[1, 1] > 4 * r1[1, 1] and r0[4, 0] > 4 * r1[4, 0]
+    # through the surge irregular frequency (ka ~ 4.0): with the lid a11 at 4.05 lies on the line
+    # through its neighbours at 3.7 and 4.4; without it a spike stands out
+    def bump(a):
+        line = a[3] + (a[5] - a[3]) * (4.05 - 3.7) / (4.4 - 3.7)
+        return abs(a[4] / line - 1)
+
+    assert bump(a1[:, 0]) < 1e-2 and bump(b1[:, 0]) < 2e-2
+    assert bump(a0[:, 0]) > 5e-2
 
 
 def test_convergence_and_richardson(hulme_heave, hulme_surge):

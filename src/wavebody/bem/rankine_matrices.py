@@ -20,23 +20,26 @@ from wavebody.green.rankine import panel_integrals
 
 
 @njit(cache=True, parallel=True)
-def rankine_influence(centers, normals, corners, radii, qpoints, qweights, mirror, z_plane, want_d):
+def rankine_influence(fpoints, fnormals, centers, normals, corners, radii, qpoints, qweights, mirror, z_plane,
+                      want_d):
     """Return (S, X) for the source 1/r (``mirror`` False) or its image in z = ``z_plane``.
 
-    X is the dipole matrix D if ``want_d`` else the normal-gradient matrix K.
+    Rows are the field points ``fpoints`` (with normals ``fnormals``, used for K), columns the
+    panels. X is the dipole matrix D if ``want_d`` else the normal-gradient matrix K.
     """
+    m = fpoints.shape[0]
     n = centers.shape[0]
-    s = np.empty((n, n))
-    x = np.empty((n, n))
+    s = np.empty((m, n))
+    x = np.empty((m, n))
     sz = -1.0 if mirror else 1.0
-    for i in prange(n):
+    for i in prange(m):
         out = np.empty(5)
-        px = centers[i, 0]
-        py = centers[i, 1]
-        pz = 2.0 * z_plane - centers[i, 2] if mirror else centers[i, 2]
-        nix = normals[i, 0]
-        niy = normals[i, 1]
-        niz = normals[i, 2] * sz
+        px = fpoints[i, 0]
+        py = fpoints[i, 1]
+        pz = 2.0 * z_plane - fpoints[i, 2] if mirror else fpoints[i, 2]
+        nix = fnormals[i, 0]
+        niy = fnormals[i, 1]
+        niz = fnormals[i, 2] * sz
         for j in range(n):
             panel_integrals(px, py, pz, corners[j], normals[j], centers[j], radii[j], qpoints[j], qweights[j], out)
             s[i, j] = out[0]
@@ -49,6 +52,8 @@ def rankine_influence(centers, normals, corners, radii, qpoints, qweights, mirro
 
 def rankine_matrices(centers, normals, corners, radii, qpoints, qweights, want_d):
     """(S0, S1, X0, X1): the source itself (0) and its free-surface image (1)."""
-    s0, x0 = rankine_influence(centers, normals, corners, radii, qpoints, qweights, False, 0.0, want_d)
-    s1, x1 = rankine_influence(centers, normals, corners, radii, qpoints, qweights, True, 0.0, want_d)
+    s0, x0 = rankine_influence(centers, normals, centers, normals, corners, radii, qpoints, qweights, False, 0.0,
+                               want_d)
+    s1, x1 = rankine_influence(centers, normals, centers, normals, corners, radii, qpoints, qweights, True, 0.0,
+                               want_d)
     return s0, s1, x0, x1

@@ -72,14 +72,18 @@ def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want
 
 
 @njit(cache=True, parallel=True)
-def wave_influence(k, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine, x_rankine,
-                   want_d, finite, tab, ftab):
+def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
+                   x_rankine, want_d, finite, tab, ftab):
     """Full influence matrices at one frequency.
 
     Parameters
     ----------
     k : float
         Largest of the deep-water and propagating wavenumbers (1/m): sets the quadrature rule.
+    fpoints, fnormals : (m, 3) float
+        Field (collocation) points and their normals: the rows.
+    centers, normals, areas, radii, corners, qpoints, qweights
+        The source panels: the columns.
     s_rankine, x_rankine : (n, n) float
         Exact panel integrals of the Rankine terms (source and images) of the bracket.
     want_d : bool
@@ -90,20 +94,21 @@ def wave_influence(k, centers, normals, areas, radii, corners, qpoints, qweights
 
     Returns
     -------
-    (S, X) complex (n, n): S_ij = int_j G(x_i, xi) dS and X_ij = int_j dG/dn_xi dS (direct) or
+    (S, X) complex (m, n): S_ij = int_j G(x_i, xi) dS and X_ij = int_j dG/dn_xi dS (direct) or
     n_i . grad_x int_j G dS (source).
     """
+    m = fpoints.shape[0]
     n = centers.shape[0]
-    s_out = np.empty((n, n), dtype=np.complex128)
-    x_out = np.empty((n, n), dtype=np.complex128)
+    s_out = np.empty((m, n), dtype=np.complex128)
+    x_out = np.empty((m, n), dtype=np.complex128)
     gauss = np.array([0.5 - _G, 0.5 + _G])
-    for i in prange(n):
-        xi = centers[i, 0]
-        yi = centers[i, 1]
-        zi = centers[i, 2]
-        nix = normals[i, 0]
-        niy = normals[i, 1]
-        niz = normals[i, 2]
+    for i in prange(m):
+        xi = fpoints[i, 0]
+        yi = fpoints[i, 1]
+        zi = fpoints[i, 2]
+        nix = fnormals[i, 0]
+        niy = fnormals[i, 1]
+        niz = fnormals[i, 2]
         for j in range(n):
             cx = centers[j, 0]
             cy = centers[j, 1]

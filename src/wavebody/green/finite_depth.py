@@ -94,9 +94,16 @@ Method
 ------
 Lengths are scaled by :math:`h` (:math:`\nu = Kh`, :math:`\kappa = kh`).
 
-* :math:`R/h \ge R_s = 1` (``SERIES_RADIUS``): John's series with the terms
-  :math:`k_n R < 27` (at most 9 terms; the first omitted term is below
+* :math:`R/h \ge R_f = 3` (``OUTER_RADIUS``): John's series with the terms
+  :math:`k_n R < 27` (at most 3 terms; the first omitted term is below
   ~5e-12/h).
+* :math:`R_s = 1 \le R/h < R_f` (``SERIES_RADIUS``): John's series with the
+  propagating mode exact (:math:`J_0, Y_0` of :math:`kR`) and the evanescent
+  modes, by product-to-sum
+  :math:`E(R, z+\zeta+2) + E(R, z-\zeta)` with
+  :math:`E(R, w) = \sum_n \tfrac12 b_n\cos(k_n w)K_0(k_n R)`, from two
+  per-frequency tensor Chebyshev fits in :math:`(\log R, a_0)` and
+  :math:`(\log R, v^2)` (same layout as the fits below).
 * :math:`R/h < R_s`: the closed form above; :math:`F_{deep}` from the
   deep-water table (:func:`wavebody.green.infinite_depth.wave_term`), the
   imaginary part exactly, and :math:`S_1`, :math:`S_2` with their
@@ -152,9 +159,16 @@ largest relative difference is 1.2e-4 at :math:`kh = 20`, 7e-6 at 50,
 :math:`kh = 50` therefore costs about 1e-5 relative accuracy; for 1e-8 use
 this kernel up to :math:`kh \approx 500` (supported up to 1000).
 
-Cost: set-up 4-6 ms per frequency; one evaluation 0.7-1.0 us on one core
-(about 3.5x the deep-water kernel), dominated by the deep-water term and the
-two tensor Chebyshev sums (about 2 x 3 x 80 coefficients).
+Cost (``benchmarks/bench_green.py``): set-up 5-10 ms per frequency; one
+evaluation about 3.2x the deep-water kernel on BEM-like points (was 5-6x).
+Implementation notes: the kernel and its small helpers are inlined
+(``inline="always"``: passing the 15 table fields to a non-inlined call cost
+about as much as the deep-water kernel), the Chebyshev bases live on the stack
+(:func:`_stack_buffer`, no heap allocation per call), the fits are zero padded
+to compile-time row widths so that the sums vectorise, and
+:math:`\cosh k(z+h)` costs one exponential.  The inner region still calls
+the deep-water kernel; folding its smooth part into the :math:`S_1` fit is the
+next step.
 
 References
 ----------
@@ -172,7 +186,9 @@ from typing import NamedTuple
 
 import numpy as np
 import scipy.special as sp
-from numba import njit, prange
+from numba import carray, njit, prange, types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 from wavebody.errors import SolverError
 from wavebody.green.bessel import j0j1, jy01
@@ -198,6 +214,9 @@ KH_MAX = 1e3
 SERIES_RADIUS = 1.0
 #: R/h boundary between the two Chebyshev patches (R^2 variable below)
 INNER_RADIUS = 0.5
+#: R/h beyond which John's series is summed term by term (fit of its
+#: evanescent part between SERIES_RADIUS and OUTER_RADIUS)
+OUTER_RADIUS = 3.0
 #: series terms with k_n R < SERIES_CUT are summed
 SERIES_CUT = 27.0
 #: upper limit of the mu h integrals at set-up
@@ -206,10 +225,17 @@ MU_MAX = 44.0
 N_R = 18
 N_A = 26
 N_U = 18
+N_RO = 20
+#: longest Chebyshev series of a fit (size of the kernel's stack buffers)
+MAX_TERMS = 32
 #: truncation tolerance of the fitted coefficients (units 1/h)
 FIT_TOL = 1e-12
 #: Gauss-Legendre points per interval of the set-up rule
 N_GAUSS = 16
+
+# meta layout
+_M_NU, _M_KAPPA, _M_AMP, _M_RS, _M_RIN, _M_CUT, _M_INVC, _M_NSER, _M_RF, _M_E2, _M_LOGS, \
+    _M_BIGK = range(12)
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(N_GAUSS)
 _GL_X.flags.writeable = False
@@ -219,7 +245,7 @@ _GL_W.flags.writeable = False
 class FiniteDepthTable(NamedTuple):
     """Per-frequency data of :func:`finite_depth_term`, in argument order.
 
-    Call the kernel as ``finite_depth_term(R, z, zeta, *table)``.
+    Call the kernel as ``finite_depth_term(R, z, zeta, *table)`` (15 fields).
 
     Attributes
     ----------
@@ -229,24 +255,30 @@ class FiniteDepthTable(NamedTuple):
         Propagating wavenumber (1/m).
     h : float
         Water depth (m).
-    meta : ndarray, shape (8,)
-        ``[nu = K h, kappa = k h, A, R_s, R_in, SERIES_CUT, inv_cosh_factor,
-        n_series]`` with ``A = 2 pi kappa / (kappa sech^2 kappa + tanh kappa)``
-        (dimensionless, lengths in units of h).
+    meta : ndarray, shape (12,)
+        ``[nu = K h, kappa = k h, A, R_s, R_in, SERIES_CUT, 1/(1 + e^{-2 kappa}),
+        n_series, R_f, e^{-2 kappa}, 2/log(R_f/R_s), kappa > 300]`` with
+        ``A = 2 pi kappa / (kappa sech^2 kappa + tanh kappa)`` (dimensionless,
+        lengths in units of h).
     roots : ndarray, shape (n,)
-        :math:`k_n h`, increasing.
+        :math:`k_n h`, increasing (John's series beyond ``R_f``).
     bn : ndarray, shape (n,)
         :math:`4 k_n h/(k_n h + \\sin k_n h \\cos k_n h)`.
-    c1a, c1b, c2a, c2b : ndarray, shape (3, m_R, m_v)
-        Chebyshev coefficients (units 1/h) of :math:`S_1` (in
-        :math:`(R, a_0)`) and :math:`S_2` (in :math:`(R, v^2)`) on the inner
-        (``a``, variable :math:`R^2`) and outer (``b``, variable :math:`R`)
-        patch: ``[0]`` the function, ``[1]`` its derivative with respect to
-        :math:`R^2` (patch a) or :math:`R` (patch b), ``[2]`` with respect to
+    c1, c2 : ndarray, shape (3, 3, m_R, m_1) and (3, 3, m_R, m_2)
+        Chebyshev coefficients (units 1/h) on the three radial patches
+        ``[0, R_in]`` (variable :math:`R^2`), ``[R_in, R_s]`` (R) and
+        ``[R_s, R_f]`` (:math:`\\log R`) of the two smooth functions, ``c1``
+        in :math:`(R, a_0)` and ``c2`` in :math:`(R, v^2)`: :math:`S_1`,
+        :math:`S_2` on patches 0 and 1, the evanescent sums
+        :math:`E(R, 2 - a_0)`, :math:`E(R, |v|)` on patch 2.  Index 1:
+        ``[0]`` the function, ``[1]`` its derivative with respect to
+        :math:`R^2` (patch 0) or :math:`R`, ``[2]`` with respect to
         :math:`a_0` (resp. :math:`v^2`); lengths in units of h.
-    rowlen : ndarray of int64, shape (4, m)
-        Columns used in each row of ``c1a, c1b, c2a, c2b`` (trailing
-        coefficients below the fit tolerance are skipped).
+    len1, len2 : ndarray of int64, shape (3, m_R)
+        Columns used in each row of ``c1`` and ``c2`` (trailing coefficients
+        below the fit tolerance are skipped).
+    nrows : ndarray of int64, shape (2, 3)
+        Rows used in each patch of ``c1`` (``[0]``) and ``c2`` (``[1]``).
     dmeta, dlut, drings, dcoef : ndarray
         The deep-water table (:class:`~wavebody.green.infinite_depth.DeepWaterTable`).
     """
@@ -257,11 +289,11 @@ class FiniteDepthTable(NamedTuple):
     meta: np.ndarray
     roots: np.ndarray
     bn: np.ndarray
-    c1a: np.ndarray
-    c1b: np.ndarray
-    c2a: np.ndarray
-    c2b: np.ndarray
-    rowlen: np.ndarray
+    c1: np.ndarray
+    c2: np.ndarray
+    len1: np.ndarray
+    len2: np.ndarray
+    nrows: np.ndarray
     dmeta: np.ndarray
     dlut: np.ndarray
     drings: np.ndarray
@@ -492,14 +524,60 @@ def _truncate(c, tol):
     return np.ascontiguousarray(c[:, :mr, :mv])
 
 
-def _fit_tables(nu, kappa):
-    """Chebyshev coefficients (h = 1) of S1 and S2 on the two R patches.
+def _outer_parts(nu, R, a0, u):
+    r"""Evanescent sums of John's series on the outer fit patch (h = 1).
 
-    Returns ``(c1a, c1b, c2a, c2b, rowlen)``: four arrays of shape
-    (3, m_R, m_v) (S1 on patch 0 and 1, S2 on patch 0 and 1; function,
-    radial and vertical derivative), truncated to the coefficients above
-    ``FIT_TOL``, and ``rowlen[q, i]``, the number of columns kept in row i
-    of array q (per-row truncation, about half of the rectangle).
+    With :math:`E(R, w) = \sum_n \tfrac12 b_n \cos(k_n w) K_0(k_n R)` the
+    evanescent part of the bracket is :math:`E(R, z+\zeta+2) + E(R, z-\zeta)`
+    (product-to-sum of :math:`\cos k_n(z+1)\cos k_n(\zeta+1)`).  Returns
+    ``e1`` = :math:`E(R, 2 - a_0)` with :math:`\partial_R`, :math:`\partial_{a_0}`
+    and ``e2`` = :math:`E(R, \sqrt u)` with :math:`\partial_R`,
+    :math:`\partial_u`, shapes (3, nR, n).  Terms with :math:`k_n R_{min} < 40`
+    are kept (the first omitted one is below 1e-17).
+    """
+    n_roots = int(40.0 / (math.pi * float(np.min(R))) + 2.5)
+    xn, yn = evanescent_roots(nu, n_roots)
+    half_b = 2.0 * xn / (xn - np.sin(yn) * np.cos(yn))
+    x = xn[None, None, :]
+    kr = x * R[:, None, None]
+    k0v = sp.k0(kr) * half_b
+    k1v = sp.k1(kr) * half_b
+
+    e1 = np.empty((3, R.size, a0.size))
+    w = (2.0 - a0)[None, :, None]
+    c = np.cos(x * w)
+    sn = np.sin(x * w)
+    e1[0] = np.sum(c * k0v, axis=2)
+    e1[1] = -np.sum(x * c * k1v, axis=2)
+    e1[2] = np.sum(x * sn * k0v, axis=2)  # d/da0 = -d/dw
+
+    e2 = np.empty((3, R.size, u.size))
+    v = np.sqrt(u)[None, :, None]
+    xv = x * v
+    c = np.cos(xv)
+    xs = np.where(xv > 1e-8, xv, 1.0)
+    sinc = np.where(xv > 1e-8, np.sin(xs) / xs, 1.0 - xv * xv / 6.0)
+    e2[0] = np.sum(c * k0v, axis=2)
+    e2[1] = -np.sum(x * c * k1v, axis=2)
+    e2[2] = -0.5 * np.sum(x * x * sinc * k0v, axis=2)  # d/du = (d/dw) / (2 w)
+    return e1, e2
+
+
+def _fit_tables(nu, kappa):
+    r"""Chebyshev coefficients (h = 1) of the two smooth functions on the three R patches.
+
+    Patch 0: :math:`R \in [0, R_{in}]` (variable :math:`R^2`), patch 1:
+    :math:`[R_{in}, R_s]` (variable R), both :math:`S_1(R, a_0)` and
+    :math:`S_2(R, v^2)`; patch 2: :math:`[R_s, R_f]` (variable :math:`\log R`),
+    the evanescent sums :math:`E(R, 2 - a_0)` and :math:`E(R, |v|)` of John's
+    series (see :func:`_outer_parts`).
+
+    Returns ``(c1, c2, len1, len2, nrows)``: ``c1`` shape (3, 3, m_R, m_1) (patch,
+    [function, radial derivative, vertical derivative], Chebyshev indices in
+    R and :math:`a_0`), ``c2`` likewise in R and :math:`u = v^2`, zero padded;
+    ``len1[p, i]`` (``len2[p, i]``) the columns kept in row i of patch p of
+    ``c1`` (``c2``), ``nrows[f, p]`` the rows kept in ``c1`` (f = 0) and
+    ``c2`` (f = 1).
     """
     ta = _cheb_nodes(N_A)
     tu = _cheb_nodes(N_U)
@@ -512,13 +590,29 @@ def _fit_tables(nu, kappa):
     # patch 1: R = R_in + (R_s - R_in)(s + 1)/2
     R1 = INNER_RADIUS + (SERIES_RADIUS - INNER_RADIUS) * 0.5 * (sr + 1.0)
     s1b, s2b = _smooth_parts(nu, kappa, R1, a0, u, inner=False)
-    coefs = [_truncate(_cheb_coefficients_2d_stack(v), FIT_TOL) for v in (s1a, s1b, s2a, s2b)]
-    rowlen = np.zeros((4, max(c.shape[1] for c in coefs)), dtype=np.int64)
-    for q, c in enumerate(coefs):
-        for i in range(c.shape[1]):
-            nz = np.nonzero((np.abs(c[:, i, :]) > FIT_TOL).any(axis=0))[0]
-            rowlen[q, i] = int(nz[-1]) + 1 if nz.size else 0
-    return (*coefs, rowlen)
+    # patch 2: log R = log R_s + log(R_f / R_s)(s + 1)/2
+    so = _cheb_nodes(N_RO)
+    R2 = SERIES_RADIUS * np.exp(math.log(OUTER_RADIUS / SERIES_RADIUS) * 0.5 * (so + 1.0))
+    e1, e2 = _outer_parts(nu, R2, a0, u)
+    fits = [[_truncate(_cheb_coefficients_2d_stack(v), FIT_TOL) for v in group]
+            for group in ((s1a, s1b, e1), (s2a, s2b, e2))]
+    mr = max(c.shape[1] for g in fits for c in g)
+    mv = [max(c.shape[2] for c in g) for g in fits]
+    if mr > MAX_TERMS or max(mv) > MAX_TERMS:
+        raise SolverError("finite-depth Green function: Chebyshev fit longer than MAX_TERMS")
+    if mv[0] > WIDTH_1 or mv[1] > WIDTH_2:
+        raise SolverError("finite-depth Green function: Chebyshev fit wider than WIDTH_1/WIDTH_2")
+    out = [np.zeros((3, 3, mr, m)) for m in (WIDTH_1, WIDTH_2)]
+    rowlen = np.zeros((2, 3, mr), dtype=np.int64)
+    nrows = np.zeros((2, 3), dtype=np.int64)
+    for f, group in enumerate(fits):
+        for p, c in enumerate(group):
+            out[f][p, :, : c.shape[1], : c.shape[2]] = c
+            nrows[f, p] = c.shape[1]
+            for i in range(c.shape[1]):
+                nz = np.nonzero((np.abs(c[:, i, :]) > FIT_TOL).any(axis=0))[0]
+                rowlen[f, p, i] = int(nz[-1]) + 1 if nz.size else 0
+    return out[0], out[1], rowlen[0].copy(), rowlen[1].copy(), nrows
 
 
 def _cheb_coefficients_2d_stack(vals):
@@ -568,74 +662,120 @@ def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81) -> F
             "deep-water Green function")
     kappa = propagating_root(nu)
     k = kappa / h
-    n_series = int(SERIES_CUT / (math.pi * SERIES_RADIUS) + 1.5)
+    n_series = int(SERIES_CUT / (math.pi * OUTER_RADIUS) + 1.5)
     xn, yn = evanescent_roots(nu, n_series)
     bn = 4.0 * xn / (xn - np.sin(yn) * np.cos(yn))
     e2 = math.exp(-2.0 * kappa)
     sech2 = 4.0 * e2 / (1.0 + e2) ** 2
     amp = 2.0 * math.pi * kappa / (kappa * sech2 + math.tanh(kappa))
     meta = np.array([nu, kappa, amp, SERIES_RADIUS, INNER_RADIUS, SERIES_CUT,
-                     1.0 / (1.0 + e2), float(n_series)])
-    c1a, c1b, c2a, c2b, rowlen = _fit_tables(nu, kappa)
+                     1.0 / (1.0 + e2), float(n_series), OUTER_RADIUS, e2,
+                     2.0 / math.log(OUTER_RADIUS / SERIES_RADIUS), float(kappa > 300.0)])
+    c1, c2, len1, len2, nrows = _fit_tables(nu, kappa)
     deep = load_deep_water_table()
     return FiniteDepthTable(K, k, h, meta, np.ascontiguousarray(xn), np.ascontiguousarray(bn),
-                            c1a, c1b, c2a, c2b, rowlen, deep.meta, deep.lut, deep.rings, deep.coef)
+                            c1, c2, len1, len2, nrows, deep.meta, deep.lut, deep.rings, deep.coef)
 
 
 # ----------------------------------------------------------------------------
 # kernel (numba)
 # ----------------------------------------------------------------------------
-@njit(**_JIT)
-def _cheb_fill(buf, off, t, n):
-    r"""Store :math:`T_0(t), \dots, T_{n-1}(t)` in ``buf[off:off + n]``."""
-    buf[off] = 1.0
-    if n > 1:
-        buf[off + 1] = t
-    t2 = 2.0 * t
-    for j in range(2, n):
-        buf[off + j] = t2 * buf[off + j - 1] - buf[off + j - 2]
+@intrinsic
+def _stack_buffer(typingctx, size):
+    """Pointer to ``size`` float64 on the stack of the calling function (no heap allocation).
 
-
-@njit(cache=True, error_model="numpy", nogil=True, fastmath={"reassoc", "contract"})
-def _cheb2_triple(c, rowlen, q, buf, os, ov):
-    r""":math:`\sum_{ij} c[f, i, j]\, T_i(s)\, T_j(t)` for f = 0, 1, 2.
-
-    ``buf[os + i]`` holds :math:`T_i(s)` and ``buf[ov + j]`` :math:`T_j(t)`;
-    row i uses ``rowlen[q, i]`` columns.  Plain dot products (re-association
-    allowed so that they vectorise; the series are well conditioned,
-    :math:`|T| \le 1`).
+    ``size`` must be a compile-time constant; the memory is reserved once in
+    the entry block of the (inlined-into) function, so calling this in a loop
+    does not grow the stack.
     """
-    nr = c.shape[1]
-    r0 = 0.0
-    r1 = 0.0
-    r2 = 0.0
-    for i in range(nr):
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        for j in range(rowlen[q, i]):
-            w = buf[ov + j]
-            a0 += c[0, i, j] * w
-            a1 += c[1, i, j] * w
-            a2 += c[2, i, j] * w
-        w = buf[os + i]
-        r0 += a0 * w
-        r1 += a1 * w
-        r2 += a2 * w
-    return r0, r1, r2
+    if not isinstance(size, types.IntegerLiteral):
+        return None
+    n = size.literal_value
+
+    def codegen(context, builder, sig, args):
+        return cgutils.alloca_once(builder, context.get_value_type(types.float64), size=n)
+
+    return types.CPointer(types.float64)(size), codegen
 
 
-@njit(**_JIT)
-def _vertical(kappa, inv_c, zz):
-    r""":math:`\cosh\kappa(z+1)/\cosh\kappa` and its z derivative (h = 1)."""
+@njit(inline="always", **_JIT)
+def _cheb_fill(buf, off, t, n):
+    r"""Store :math:`T_0(t), \dots, T_{n-1}(t)` in ``buf[off:off + n]``.
+
+    Even and odd indices by the two-step recurrence
+    :math:`T_{j+2} = 2T_2 T_j - T_{j-2}` (two independent chains, half the
+    latency of the one-step recurrence; stable since :math:`|T_2| \le 1`).
+    """
+    t2 = 2.0 * t * t - 1.0
+    buf[off] = 1.0
+    buf[off + 1] = t
+    buf[off + 2] = t2
+    buf[off + 3] = t * (2.0 * t2 - 1.0)
+    w = 2.0 * t2
+    for j in range(4, n, 2):
+        buf[off + j] = w * buf[off + j - 2] - buf[off + j - 4]
+        buf[off + j + 1] = w * buf[off + j - 1] - buf[off + j - 3]
+
+
+def _make_triple(width):
+    """Tensor Chebyshev sum with a compile-time row width (fully vectorised inner loop)."""
+
+    @njit(cache=True, error_model="numpy", nogil=True, fastmath={"reassoc", "contract"})
+    def triple(c, p, nr, buf, os, ov, acc):
+        r""":math:`\sum_{ij} c[p, f, i, j]\, T_i(s)\, T_j(t)` for f = 0, 1, 2.
+
+        ``buf[os + i]`` holds :math:`T_i(s)` (rows ``i < nr``) and
+        ``buf[ov + j]`` :math:`T_j(t)` (``j < width``, rows zero padded).
+        Rows are accumulated into ``acc`` (3 x width, no horizontal sums),
+        then dotted with :math:`T_j(t)`.  Re-association is allowed (the
+        series are well conditioned, :math:`|T| \le 1`).
+        """
+        r0 = 0.0
+        r1 = 0.0
+        r2 = 0.0
+        for i in range(nr):
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            for j in range(width):
+                w = buf[ov + j]
+                a0 += c[p, 0, i, j] * w
+                a1 += c[p, 1, i, j] * w
+                a2 += c[p, 2, i, j] * w
+            w = buf[os + i]
+            r0 += a0 * w
+            r1 += a1 * w
+            r2 += a2 * w
+        return r0, r1, r2
+
+    return triple
+
+
+#: padded row widths of ``c1`` (a0 direction) and ``c2`` (v^2 direction)
+WIDTH_1 = 32
+WIDTH_2 = 16
+_triple1 = _make_triple(WIDTH_1)
+_triple2 = _make_triple(WIDTH_2)
+
+
+@njit(inline="always", **_JIT)
+def _vertical(kappa, inv_c, e2, big, zz):
+    r""":math:`\cosh\kappa(z+1)/\cosh\kappa` and its z derivative (h = 1).
+
+    One exponential: :math:`e^{-\kappa(z+2)} = e^{-2\kappa}/e^{\kappa z}`,
+    except for :math:`\kappa > 300` (``big``), where that would underflow.
+    """
     ea = math.exp(kappa * zz)
-    eb = math.exp(-kappa * (zz + 2.0))
+    if big:
+        eb = math.exp(-kappa * (zz + 2.0))
+    else:
+        eb = e2 / ea
     return (ea + eb) * inv_c, kappa * (ea - eb) * inv_c
 
 
-@njit(**_JIT)
-def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b,
-                      rowlen, dmeta, dlut, drings, dcoef):
+@njit(inline="always", **_JIT)
+def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, len1, len2, nrows,
+                      dmeta, dlut, drings, dcoef):
     r"""Finite-depth wave term :math:`H` and its derivatives.
 
     Parameters
@@ -647,7 +787,7 @@ def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b,
         :math:`-h \le z, \zeta \le 0`.  Not checked (inner-loop kernel);
         excluded singular points: :math:`R = 0` with :math:`z = \zeta = 0`
         or :math:`z = \zeta = -h`.
-    K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b, rowlen, dmeta, dlut, drings, dcoef
+    K, k, h, meta, roots, bn, c1, c2, len1, len2, nrows, dmeta, dlut, drings, dcoef
         The fields of :class:`FiniteDepthTable` (``*table``).
 
     Returns
@@ -662,81 +802,93 @@ def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b,
     rr = R * ih
     zz = z * ih
     zt = zeta * ih
-    nu = meta[0]
-    kappa = meta[1]
-    amp = meta[2]
-    inv_c = meta[6]
-    cz, dcz = _vertical(kappa, inv_c, zz)
-    ct, dct = _vertical(kappa, inv_c, zt)
-    if rr < meta[3]:
+    kappa = meta[_M_KAPPA]
+    amp = meta[_M_AMP]
+    inv_c = meta[_M_INVC]
+    big = meta[_M_BIGK] != 0.0
+    cz, dcz = _vertical(kappa, inv_c, meta[_M_E2], big, zz)
+    ct, dct = _vertical(kappa, inv_c, meta[_M_E2], big, zt)
+    pc = amp * cz * ct
+    pz = amp * dcz * ct
+    pt = amp * cz * dct
+    if rr < meta[_M_RF]:
+        buf = carray(_stack_buffer(96), (96,))  # 3 * MAX_TERMS (a literal for the intrinsic)
+        acc = carray(_stack_buffer(84), (84,))  # 3 * max(WIDTH_1, WIDTH_2)
         a0 = -(zz + zt)
         v = zz - zt
         u = v * v
-        # bottom image
-        v1 = zz + zt + 2.0
-        q2 = rr * rr + v1 * v1
-        ir2 = 1.0 / math.sqrt(q2)
-        ir23 = ir2 / q2
-        # deep-water-like singular part 2 nu Re F(nu R, nu a0)
-        X = nu * rr
-        Y = nu * a0
-        F, FX = wave_term(X, Y, dmeta, dlut, drings, dcoef)
-        fr = F.real
-        fxr = FX.real
-        R0 = math.sqrt(X * X + Y * Y)
-        fy = -fr - 1.0 / R0  # Re F_Y
-        # smooth parts
-        t1 = a0 - 1.0
-        t2 = 2.0 * u - 1.0
-        if rr < meta[4]:
-            rin2 = meta[4] * meta[4]
-            s = 2.0 * rr * rr / rin2 - 1.0
-            ns = max(c1a.shape[1], c2a.shape[1])
-            n1 = c1a.shape[2]
-            buf = np.empty(ns + n1 + c2a.shape[2])
-            _cheb_fill(buf, 0, s, ns)
-            _cheb_fill(buf, ns, t1, n1)
-            _cheb_fill(buf, ns + n1, t2, c2a.shape[2])
-            g1, g1r, g1a = _cheb2_triple(c1a, rowlen, 0, buf, 0, ns)
-            g2, g2r, g2u = _cheb2_triple(c2a, rowlen, 2, buf, 0, ns + n1)
-            sr = 2.0 * rr  # d(R^2)/dR
-            g1r *= sr
-            g2r *= sr
+        _cheb_fill(buf, MAX_TERMS, a0 - 1.0, WIDTH_1)
+        _cheb_fill(buf, 2 * MAX_TERMS, 2.0 * u - 1.0, WIDTH_2)
+        if rr < meta[_M_RS]:
+            if rr < meta[_M_RIN]:
+                p = 0
+                rin = meta[_M_RIN]
+                s = 2.0 * rr * rr / (rin * rin) - 1.0
+                sr = 2.0 * rr  # d(R^2)/dR
+            else:
+                p = 1
+                s = 2.0 * (rr - meta[_M_RIN]) / (meta[_M_RS] - meta[_M_RIN]) - 1.0
+                sr = 1.0
+            _cheb_fill(buf, 0, s, c1.shape[2])
+            g1, g1r, g1a = _triple1(c1, p, nrows[0, p], buf, 0, MAX_TERMS, acc)
+            g2, g2r, g2u = _triple2(c2, p, nrows[1, p], buf, 0, 2 * MAX_TERMS, acc)
+            nu = meta[_M_NU]
+            # bottom image
+            v1 = zz + zt + 2.0
+            q2 = rr * rr + v1 * v1
+            ir2 = 1.0 / math.sqrt(q2)
+            ir23 = ir2 / q2
+            # deep-water-like singular part 2 nu Re F(nu R, nu a0)
+            X = nu * rr
+            Y = nu * a0
+            F, FX = wave_term(X, Y, dmeta, dlut, drings, dcoef)
+            fr = F.real
+            fy = -fr - 1.0 / math.sqrt(X * X + Y * Y)  # Re F_Y
+            bj0, bj1 = j0j1(kappa * rr)
+            hr = ir2 + 2.0 * nu * fr + g1 + g2
+            dr = -rr * ir23 + 2.0 * nu * nu * FX.real + (g1r + g2r) * sr
+            dz_common = -v1 * ir23 - 2.0 * nu * nu * fy - g1a
+            dv = 2.0 * v * g2u
+            H = complex(hr, pc * bj0)
+            HR = complex(dr, -pc * kappa * bj1)
+            HZ = complex(dz_common + dv, pz * bj0)
+            HT = complex(dz_common - dv, pt * bj0)
         else:
-            s = 2.0 * (rr - meta[4]) / (meta[3] - meta[4]) - 1.0
-            ns = max(c1b.shape[1], c2b.shape[1])
-            n1 = c1b.shape[2]
-            buf = np.empty(ns + n1 + c2b.shape[2])
-            _cheb_fill(buf, 0, s, ns)
-            _cheb_fill(buf, ns, t1, n1)
-            _cheb_fill(buf, ns + n1, t2, c2b.shape[2])
-            g1, g1r, g1a = _cheb2_triple(c1b, rowlen, 1, buf, 0, ns)
-            g2, g2r, g2u = _cheb2_triple(c2b, rowlen, 3, buf, 0, ns + n1)
-        bj0, bj1 = j0j1(kappa * rr)
-        im = amp * cz * ct * bj0
-        hr = ir2 + 2.0 * nu * fr + g1 + g2
-        dr = -rr * ir23 + 2.0 * nu * nu * fxr + g1r + g2r
-        dz_common = -v1 * ir23 - 2.0 * nu * nu * fy - g1a
-        dv = 2.0 * v * g2u
-        H = complex(hr, im)
-        HR = complex(dr, -amp * cz * ct * kappa * bj1)
-        HZ = complex(dz_common + dv, amp * dcz * ct * bj0)
-        HT = complex(dz_common - dv, amp * cz * dct * bj0)
+            # propagating mode exactly, evanescent modes from the fit
+            s = meta[_M_LOGS] * math.log(rr / meta[_M_RS]) - 1.0
+            _cheb_fill(buf, 0, s, c1.shape[2])
+            g1, g1r, g1a = _triple1(c1, 2, nrows[0, 2], buf, 0, MAX_TERMS, acc)
+            g2, g2r, g2u = _triple2(c2, 2, nrows[1, 2], buf, 0, 2 * MAX_TERMS, acc)
+            bj0, bj1, by0, by1 = jy01(kappa * rr)
+            dzm = v
+            dzp = zz + zt
+            q = rr * rr + dzm * dzm
+            q1 = rr * rr + dzp * dzp
+            ir = 1.0 / math.sqrt(q)
+            ir1 = 1.0 / math.sqrt(q1)
+            ir3 = ir / q
+            ir13 = ir1 / q1
+            dv = 2.0 * v * g2u
+            hr = -pc * by0 + g1 + g2 - (ir + ir1)
+            dr = pc * kappa * by1 + g1r + g2r + rr * (ir3 + ir13)
+            hz = -pz * by0 - g1a + dv + dzm * ir3 + dzp * ir13
+            ht = -pt * by0 - g1a - dv - dzm * ir3 + dzp * ir13
+            H = complex(hr, pc * bj0)
+            HR = complex(dr, -pc * kappa * bj1)
+            HZ = complex(hz, pz * bj0)
+            HT = complex(ht, pt * bj0)
     else:
         x = kappa * rr
         bj0, bj1, by0, by1 = jy01(x)
-        pc = amp * cz * ct
         hr = -pc * by0
         hi = pc * bj0
         dr = pc * kappa * by1
         di = -pc * kappa * bj1
-        pz = amp * dcz * ct
-        pt = amp * cz * dct
         hz = -pz * by0
         hzi = pz * bj0
         ht = -pt * by0
         hti = pt * bj0
-        lim = meta[5] / rr
+        lim = meta[_M_CUT] / rr
         y1 = zz + 1.0
         y2 = zt + 1.0
         for n in range(roots.shape[0]):
@@ -777,11 +929,11 @@ def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b,
 
 
 @njit(parallel=True, **_JIT)
-def _term_loop(R, z, zeta, K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b, rowlen, dmeta, dlut,
+def _term_loop(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, len1, len2, nrows, dmeta, dlut,
                drings, dcoef, H, HR, HZ, HT):
     for i in prange(R.shape[0]):
         H[i], HR[i], HZ[i], HT[i] = finite_depth_term(
-            R[i], z[i], zeta[i], K, k, h, meta, roots, bn, c1a, c1b, c2a, c2b, rowlen, dmeta, dlut,
+            R[i], z[i], zeta[i], K, k, h, meta, roots, bn, c1, c2, len1, len2, nrows, dmeta, dlut,
             drings, dcoef)
 
 

@@ -1,0 +1,182 @@
+"""A lid on the interior waterplane, for the removal of irregular frequencies.
+
+The lid covers the part of the plane z = 0 inside the body's waterline(s). It is built from a
+square grid of cells of side ``panel_size`` centred on the waterplane, each cell clipped exactly
+to the waterline polygon when that polygon is convex and kept whole when it lies inside a
+non-convex one; several separate waterlines (a catamaran, a semi-submersible) each get their lid.
+The lid is not part of the hull: it carries the auxiliary unknowns of the extended boundary
+integral equation and is ignored for hydrostatics.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wavebody.errors import MeshError
+from wavebody.mesh.clipping import waterline_segments
+from wavebody.mesh.mesh import Mesh
+
+
+def waterline_loops(mesh: Mesh, *, decimals: int = 9) -> list[np.ndarray]:
+    """The closed waterlines of a wetted hull, each as an (n, 2) array of x, y vertices (m)."""
+    seg = waterline_segments(mesh)
+    if len(seg) == 0:
+        return []
+    key = lambda p: tuple(np.round(p[:2], decimals))  # noqa: E731
+    nxt = {}
+    for a, b in seg:
+        nxt[key(a)] = (key(b), b[:2])
+    loops = []
+    seen = set()
+    for start in list(nxt):
+        if start in seen:
+            continue
+        pts = []
+        cur = start
+        while cur not in seen:
+            seen.add(cur)
+            if cur not in nxt:
+                raise MeshError(f"mesh '{mesh.name}': the waterline is not closed near x, y = {cur}")
+            cur, p = nxt[cur]
+            pts.append(p)
+        if cur != start:
+            raise MeshError(f"mesh '{mesh.name}': the waterline is not a set of closed loops near x, y = {cur}")
+        loops.append(np.array(pts))
+    return loops
+
+
+def _signed_area(poly: np.ndarray) -> float:
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def _is_convex(poly: np.ndarray) -> bool:
+    d1 = np.roll(poly, -1, axis=0) - poly
+    d2 = np.roll(d1, -1, axis=0)
+    cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    tol = 1e-12 * np.abs(cross).max()
+    return bool(np.all(cross >= -tol) or np.all(cross <= tol))
+
+
+def _inside(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Even-odd point-in-polygon test."""
+    x, y = points[:, 0][:, None], points[:, 1][:, None]
+    x1, y1 = poly[:, 0][None, :], poly[:, 1][None, :]
+    x2, y2 = np.roll(poly[:, 0], -1)[None, :], np.roll(poly[:, 1], -1)[None, :]
+    crosses = ((y1 > y) != (y2 > y)) & (x < (x2 - x1) * (y - y1) / np.where(y2 != y1, y2 - y1, 1.0) + x1)
+    return np.count_nonzero(crosses, axis=1) % 2 == 1
+
+
+def _clip_convex(cell: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Sutherland-Hodgman: the part of ``cell`` inside the counter-clockwise convex ``poly``."""
+    out = cell
+    for a, b in zip(poly, np.roll(poly, -1, axis=0)):
+        if len(out) == 0:
+            break
+        e = b - a
+        side = e[0] * (out[:, 1] - a[1]) - e[1] * (out[:, 0] - a[0])
+        new = []
+        for k in range(len(out)):
+            p, q = out[k], out[(k + 1) % len(out)]
+            sp, sq = side[k], side[(k + 1) % len(out)]
+            if sp >= 0:
+                new.append(p)
+            if (sp >= 0) != (sq >= 0):
+                new.append(p + (q - p) * (sp / (sp - sq)))
+        out = np.array(new) if new else np.zeros((0, 2))
+    return out
+
+
+def _distance_to_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Distance (m) from each point (k, 2) to the edges of a closed polygon (n, 2)."""
+    a = poly[None, :, :]
+    b = np.roll(poly, -1, axis=0)[None, :, :]
+    p = points[:, None, :]
+    ab = b - a
+    t = np.clip(np.sum((p - a) * ab, axis=2) / np.maximum(np.sum(ab * ab, axis=2), 1e-300), 0.0, 1.0)
+    d = p - (a + t[..., None] * ab)
+    return np.sqrt(np.sum(d * d, axis=2)).min(axis=1)
+
+
+def lid_mesh(hull: Mesh, *, panel_size: float | None = None, margin: float | None = None) -> Mesh | None:
+    """Lid panels on z = 0 inside the waterline(s) of ``hull``; None for a fully submerged body.
+
+    Parameters
+    ----------
+    hull : Mesh
+        Wetted surface cut at z = 0 (its waterline made of boundary edges on z = 0).
+    panel_size : float, optional
+        Side of the lid cells (m); default: 1.5 x the mean length of the waterline edges.
+    margin : float, optional
+        Lid panels whose centre is closer than this to the waterline are left out (m); default:
+        one lid cell. The collocation points of the lid then stay clear of the hull panels,
+        where the discrete Green identity is least accurate; the uncovered strip only has
+        irregular frequencies far above the range of a panel mesh.
+    """
+    loops = waterline_loops(hull)
+    if not loops:
+        return None
+    if panel_size is None:
+        seg = waterline_segments(hull)
+        panel_size = 1.5 * float(np.mean(np.linalg.norm(seg[:, 1] - seg[:, 0], axis=1)))
+    if margin is None:
+        margin = panel_size
+    panels = []
+    for poly in loops:
+        if _signed_area(poly) < 0:
+            poly = poly[::-1]
+        lo, hi = poly.min(axis=0), poly.max(axis=0)
+        n = np.maximum(1, np.ceil((hi - lo) / panel_size).astype(int))
+        xs = np.linspace(lo[0], hi[0], n[0] + 1)
+        ys = np.linspace(lo[1], hi[1], n[1] + 1)
+        convex = _is_convex(poly)
+        cell_area = (xs[1] - xs[0]) * (ys[1] - ys[0])
+        for i in range(n[0]):
+            for j in range(n[1]):
+                cell = np.array([[xs[i], ys[j]], [xs[i + 1], ys[j]], [xs[i + 1], ys[j + 1]], [xs[i], ys[j + 1]]])
+                if convex:
+                    piece = _clip_convex(cell, poly)
+                else:
+                    piece = cell if np.all(_inside(cell, poly)) else np.zeros((0, 2))
+                if len(piece) < 3 or abs(_signed_area(piece)) < 1e-3 * cell_area:
+                    continue
+                if margin > 0 and _distance_to_polygon(piece.mean(axis=0)[None, :], poly)[0] < margin:
+                    continue
+                # fan into quads and triangles (all convex pieces)
+                k = 1
+                while k < len(piece) - 1:
+                    if k + 2 < len(piece):
+                        quad = [piece[0], piece[k], piece[k + 1], piece[k + 2]]
+                        k += 2
+                    else:
+                        quad = [piece[0], piece[k], piece[k + 1], piece[k + 1]]
+                        k += 1
+                    panels.append([[p[0], p[1], 0.0] for p in quad])
+    if not panels:
+        return None
+    return Mesh.from_panels(np.array(panels, dtype=float), name=f"{hull.name}_lid")
+
+
+def lowest_irregular_wavenumber(hull: Mesh) -> float:
+    """A lower bound K_min (1/m) of the irregular wavenumbers K = omega^2/g of a surface-piercing hull.
+
+    The irregular frequencies are the eigenvalues K of the interior problem: phi = 0 on the hull,
+    dphi/dz = K phi on the interior waterplane. By the Rayleigh quotient
+    K = min int |grad phi|^2 / int_WP phi^2, they can only fall when the interior region grows;
+    the region lies inside the infinitely deep vertical prism over the body's horizontal shadow
+    P, whose eigenvalues are K = sqrt(lambda_1(P)) (-Laplacian, Dirichlet on the boundary of P),
+    and by the Faber-Krahn inequality lambda_1(P) >= (j_01 / r)^2 with r = sqrt(area(P) / pi).
+    The convex hull of the projected vertices (area >= area(P)) is used, so
+
+        K_min = j_01 / sqrt(A_hull / pi),  j_01 = 2.404826...
+
+    The hemisphere's first irregular wavenumber is K a ~ 2.6 (bound 2.40); a truncated cylinder
+    of draft T has j_01 coth(j_01 T / a) / a (bound j_01 / a). Returns inf without a waterline.
+    """
+    from scipy.spatial import ConvexHull
+
+    if not waterline_loops(hull):
+        return float("inf")
+    pts = np.unique(np.round(hull.vertices[:, :2], 12), axis=0)
+    area = float(ConvexHull(pts).volume)
+    return 2.404825557695773 / np.sqrt(area / np.pi)
