@@ -37,6 +37,10 @@ FORMULATIONS = ("direct", "source")
 # The lid is used for K >= LID_SAFETY x the lower bound of the irregular wavenumbers (below it the
 # plain equation is exact and slightly more accurate on coarse meshes).
 LID_SAFETY = 0.9
+# Above that bound, a frequency is solved again with the lid when Haskind's relation and the
+# direct excitation differ by more than this (otherwise the plain equation is kept: the lid's
+# discrete interior identity costs a few tenths of a per cent near the waterline).
+HASKIND_LID_RTOL = 5e-3
 
 
 def _potentials(formulation: str, s: np.ndarray, x: np.ndarray, vn: np.ndarray, label: str) -> np.ndarray:
@@ -105,6 +109,32 @@ def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.
     matrix = np.concatenate([top, np.concatenate([x_ls, s_ll], axis=1)], axis=0)
     rhs = np.concatenate([s @ vn, s_ls @ vn], axis=0)
     return factor_and_solve(matrix, rhs, label=label)[:n]
+
+
+def _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn_area):
+    """A, B (nd, nd), diffraction, Froude-Krylov and Haskind excitation (nb, nd) from the potentials."""
+    phi_rad = phi[:, :nd]
+    phi_dif = phi[:, nd:]
+    forces = weighted.T @ phi_rad  # (nd, nd): int phi_j n_i dS
+    added = -rho * forces.real
+    damping = -rho * w * forces.imag
+    diff = (-1j * w * rho * (weighted.T @ phi_dif)).T
+    fk = (-1j * w * rho * (weighted.T @ phi_inc_mean.T)).T
+    # Haskind: X_j = -i omega rho int (phi_I n_j - phi_j dphi_I/dn) dS
+    hask = -1j * w * rho * (phi_inc_mean @ weighted - dphi_dn_area @ phi_rad)
+    return added, damping, diff, fk, hask
+
+
+def _haskind_flag(loads, dofs, size: float, rtol: float = HASKIND_LID_RTOL) -> bool:
+    """True when Haskind's and the direct excitation differ by more than ``rtol`` (a symptom of an
+    irregular frequency). Moments are divided by the body size so that all loads compare; loads
+    below 2 % of the largest are judged against that 2 %."""
+    _, _, diff, fk, hask = loads
+    scale = np.array([size if d in ("Roll", "Pitch", "Yaw") else 1.0 for d in dofs])
+    xd = (fk + diff) / scale
+    xh = hask / scale
+    floor = 0.02 * np.abs(xd).max(axis=1, keepdims=True)
+    return bool(np.any(np.abs(xh - xd) > rtol * np.maximum(np.abs(xd), floor)))
 
 
 def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float] = (0.0,), rho: float = 1025.0,
@@ -210,6 +240,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     diff = np.full((nw, nb, nd), np.nan + 0j)
     hask = np.full((nw, nb, nd), np.nan + 0j)
     weighted = nrm * p.areas[:, None]  # (n, nd): n_i dS
+    lid_used = np.zeros(nw, dtype=bool)
+    size = float(np.ptp(mesh.vertices, axis=0).max())
 
     iterator = range(nw)
     if progress:
@@ -237,20 +269,15 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         phi_inc = np.stack([incident_potential(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in betas])
         phi_inc_mean = np.einsum("bnq,nq->bn", phi_inc, p.qweights) / p.areas[None, :]
         rhs = np.concatenate([nrm.astype(complex), -dphi_dn.T], axis=1)
-        if lid_panels is None or big_k < k_lid:
-            phi = _potentials(formulation, s, x, rhs, label)
-        else:
+        phi = _potentials(formulation, s, x, rhs, label)
+        loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
+        if lid_panels is not None and big_k >= k_lid and _haskind_flag(loads, dofs, size):
+            # near an irregular frequency: solve again with the lid (extended integral equation)
             phi = _potentials_with_lid(s, x, {key: b.matrices(kq, tab, ftab) for key, b in blocks.items()}, rhs,
                                        label)
-        phi_rad = phi[:, :nd]
-        phi_dif = phi[:, nd:]
-        forces = weighted.T @ phi_rad  # (nd, nd): int phi_j n_i dS
-        added[iw] = -rho * forces.real
-        damping[iw] = -rho * w * forces.imag
-        diff[iw] = (-1j * w * rho * (weighted.T @ phi_dif)).T
-        fk[iw] = (-1j * w * rho * (weighted.T @ phi_inc_mean.T)).T
-        # Haskind: X_j = -i omega rho int (phi_I n_j - phi_j dphi_I/dn) dS
-        hask[iw] = -1j * w * rho * (phi_inc_mean @ weighted - (dphi_dn * p.areas[None, :]) @ phi_rad)
+            loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
+            lid_used[iw] = True
+        added[iw], damping[iw], diff[iw], fk[iw], hask[iw] = loads
         log.debug("solved %s", label)
 
     return RawResults(
@@ -259,5 +286,6 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         g=float(g), water_depth=float(water_depth), rotation_center=np.asarray(rotation_center, float),
         nb_panels=p.n, settings={"formulation": formulation, "green_function": "finite_depth" if finite else "deep_water",
                                  "lid_panels": 0 if lid_panels is None else lid_panels.n,
-                                 "lid_from_wavenumber": float(k_lid) if lid_panels is not None else -1.0},
+                                 "lid_from_wavenumber": float(k_lid) if lid_panels is not None else -1.0,
+                                 "lid_used": lid_used.astype(int).tolist()},
     )

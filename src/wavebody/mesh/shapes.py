@@ -50,6 +50,7 @@ MIN_PANELS = 20
 """Smallest ``panels`` accepted by the shape generators."""
 
 _BETA = 0.7  # weight of the cosine law in the clustered spacing
+_CORNER_ASPECT = 3.7  # azimuthal / mean axial panel size of a clustered floating cylinder
 _CORE = 0.5  # half-side of the square core of a disk, as a fraction of the radius
 
 
@@ -219,7 +220,18 @@ def vertical_cylinder(
 
     gap = 0.5 * (1.0 - _CORE + 1.0 - _CORE * math.sqrt(2.0)) * a  # mean core-to-rim distance
 
+    # A floating cylinder with its bottom, clustered: the bottom corner dominates the error. Both
+    # sides of it are packed with the full cosine law (side toward the corner only, bottom rings
+    # toward the rim), with n_r / n_z = sqrt(gap / T) so that the first panels on either side of
+    # the edge have the same size, and azimuthal panels about 3.7 times the mean axial size
+    # (measured against the semi-analytical solution: A55 within 0.05 % at 4000 panels, against
+    # 1.3 % for square panels with the milder law).
+    corner = clustering and bottom and pierces
+
     def ideal(h: float) -> tuple[float, float, float]:  # n_theta / 4, axial, radial divisions
+        if corner:
+            n_z = height / h
+            return 2.0 * math.pi * a * n_z / (4.0 * _CORNER_ASPECT * height), n_z, n_z * math.sqrt(gap / height)
         return 2.0 * math.pi * a / (4.0 * h), height / h, gap / h
 
     def count(g: tuple[int, ...]) -> int:
@@ -234,7 +246,10 @@ def vertical_cylinder(
         a = a * math.sqrt((2.0 * math.pi / n_theta) / math.sin(2.0 * math.pi / n_theta))
 
     ring_x, ring_y = _circle(n_theta)
-    zs = z_bot + height * _spacing(n_z, start=clustering and bottom, end=clustering)
+    if corner:
+        zs = z_bot + height * _spacing(n_z, start=True, end=False, beta=1.0)
+    else:
+        zs = z_bot + height * _spacing(n_z, start=clustering and bottom, end=clustering)
     zs[0], zs[-1] = z_bot, z_top
     side = np.empty((n_theta + 1, n_z + 1, 3))  # [azimuth, z]: d/dtheta x d/dz points outward
     side[..., 0] = x + a * ring_x[:, None]
@@ -242,7 +257,7 @@ def vertical_cylinder(
     side[..., 2] = zs[None, :]
     parts = [_grid_panels(side)]
     if bottom:
-        parts.append(_flip(_disk(a, m, n_r, (x, y, z_bot), clustering)))
+        parts.append(_flip(_disk(a, m, n_r, (x, y, z_bot), clustering, beta=1.0 if corner else _BETA)))
     if top:
         parts.append(_disk(a, m, n_r, (x, y, z_top), clustering))
     return _finish(parts, name="vertical_cylinder", pierces=pierces)
@@ -332,15 +347,15 @@ def box(
 
 
 # ====================================================================== grid helpers
-def _spacing(n: int, *, start: bool, end: bool) -> np.ndarray:
+def _spacing(n: int, *, start: bool, end: bool, beta: float = _BETA) -> np.ndarray:
     """n + 1 nodes from 0 to 1, uniform or packed toward the flagged ends (see module notes)."""
     t = np.linspace(0.0, 1.0, n + 1)
     if start and end:
-        s = (1.0 - _BETA) * t + _BETA * 0.5 * (1.0 - np.cos(np.pi * t))
+        s = (1.0 - beta) * t + beta * 0.5 * (1.0 - np.cos(np.pi * t))
     elif end:
-        s = (1.0 - _BETA) * t + _BETA * np.sin(0.5 * np.pi * t)
+        s = (1.0 - beta) * t + beta * np.sin(0.5 * np.pi * t)
     elif start:
-        s = (1.0 - _BETA) * t + _BETA * (1.0 - np.cos(0.5 * np.pi * t))
+        s = (1.0 - beta) * t + beta * (1.0 - np.cos(0.5 * np.pi * t))
     else:
         s = t
     s[0], s[-1] = 0.0, 1.0
@@ -365,7 +380,8 @@ def _circle(n: int, *, offset: bool = True) -> tuple[np.ndarray, np.ndarray]:
     return np.append(cx, cx[0]), np.append(cy, cy[0])
 
 
-def _disk(a: float, m: int, n_r: int, center: tuple[float, float, float], clustering: bool) -> np.ndarray:
+def _disk(a: float, m: int, n_r: int, center: tuple[float, float, float], clustering: bool,
+          beta: float = _BETA) -> np.ndarray:
     """Panels (n, 4, 3) of a horizontal disk with normal +z: a square core plus blending rings.
 
     The core is an m x m grid on the square of half-side ``_CORE * a`` (corners at 45 degrees);
@@ -385,7 +401,7 @@ def _disk(a: float, m: int, n_r: int, center: tuple[float, float, float], cluste
     )
     rim_x, rim_y = _circle(4 * m)
     rim = a * np.stack([rim_x, rim_y], axis=1)
-    s = _spacing(n_r, start=False, end=clustering)
+    s = _spacing(n_r, start=False, end=clustering, beta=beta)
     ring_xy = (1.0 - s[:, None, None]) * square[None] + s[:, None, None] * rim[None]  # [ring, k, 2]
     ring = np.empty((n_r + 1, 4 * m + 1, 3))  # [ring, azimuth]: d/ds x d/dk = +z
     ring[..., 0] = x + ring_xy[..., 0]

@@ -228,28 +228,37 @@ def _side_heights(m):
     return c[:, :, 2].max(axis=1) - c[:, :, 2].min(axis=1), m.centers[side, 2]
 
 
-def test_cylinder_clustering_packs_bottom_corner_and_waterline():
+def test_cylinder_clustering_packs_both_sides_of_the_bottom_corner():
     plain = vertical_cylinder(1.0, draft=2.0, panels=1000)
     packed = vertical_cylinder(1.0, draft=2.0, panels=1000, clustering=True)
-    assert plain.nb_faces == packed.nb_faces
+    assert abs(packed.nb_faces - 1000) < 150
     dz0, z0 = _side_heights(plain)
     dz1, z1 = _side_heights(packed)
     near_bottom = dz1[z1 == z1.min()].max()
-    near_surface = dz1[z1 == z1.max()].max()
     middle = dz1[np.argmin(np.abs(z1 + 1.0))]
-    assert near_bottom < 0.5 * middle and near_surface < 0.5 * middle
-    assert dz1[z1 == z1.min()].max() < 0.5 * dz0.min()
-    assert dz1[z1 == z1.max()].max() < 0.5 * dz0.min()
-    # the bottom rings are packed toward the rim
+    assert near_bottom < 0.2 * middle
+    assert near_bottom < 0.5 * dz0.min()
+
+    # the bottom rings are packed toward the rim, to about the size of the first side panel
     def rim_ring_width(m):
         bot = m.normals[:, 2] < -0.5
         r = np.linalg.norm(m.corners[bot][:, :, :2], axis=2)
         outer = r.max(axis=1) > 0.999
         return (r.max(axis=1) - r.min(axis=1))[outer].max()
 
-    assert rim_ring_width(packed) < 0.6 * rim_ring_width(plain)
+    assert rim_ring_width(packed) < 0.3 * rim_ring_width(plain)
+    assert 0.2 < rim_ring_width(packed) / near_bottom < 5.0
     # same exact geometry otherwise
     assert abs(packed.volume - plain.volume) / plain.volume < 5e-3
+
+
+def test_column_clustering_packs_the_waterline():
+    """A column standing on the sea bed (no bottom) keeps the waterline packing."""
+    plain = vertical_cylinder(1.0, draft=2.0, panels=1000, bottom=False)
+    packed = vertical_cylinder(1.0, draft=2.0, panels=1000, bottom=False, clustering=True)
+    dz0, _ = _side_heights(plain)
+    dz1, z1 = _side_heights(packed)
+    assert dz1[z1 == z1.max()].max() < 0.5 * dz0.min()
 
 
 def test_box_clustering_packs_edges():
