@@ -133,6 +133,9 @@ def main(argv=None):
     p.add_argument("--depth", default="inf")
     p.add_argument("--nfreq", type=int, default=10)
     p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--cases", default="hemisphere,cylinder,barge", help="comma-separated cases")
+    p.add_argument("--sizes", default="500,2000", help="comma-separated panel counts")
+    p.add_argument("--depths", default="inf,2", help="comma-separated water depths (m; a = 1 m), inf for deep")
     args = p.parse_args(argv)
     if args.worker:
         worker(argparse.Namespace(**{**vars(args), "solver": args.worker}))
@@ -146,7 +149,8 @@ def main(argv=None):
         cases = [("hemisphere", 300, "inf")]
         nfreq, repeat = 2, 1
     else:
-        cases = [(c, n, "inf") for c in ("hemisphere", "cylinder", "barge") for n in (500, 2000)]
+        sizes = [int(v) for v in args.sizes.split(",")]
+        cases = [(c, n, d) for c in args.cases.split(",") for n in sizes for d in args.depths.split(",")]
         nfreq, repeat = args.nfreq, args.repeat
     header = (f"{'case':<11}{'depth':>6}{'panels':>7} | {'wavebody s/freq':>15}{'MB':>7} | {'capytaine s/freq':>16}"
               f"{'MB':>7} | {'ratio':>6} | {'LU floor s':>10}{'wb/LU':>6} | {'a33 err wb':>10}{'a33 err cpt':>12}")
