@@ -53,7 +53,10 @@ def worker(args) -> dict:
     import resource
 
     mesh = _mesh(args.case, args.panels)
-    kas = np.linspace(0.2, 2.0, args.nfreq)
+    # frequencies at Hulme's tabulated ka (0.2, 0.4, ..., 2.0), so that the accuracy column needs no
+    # interpolation of the reference
+    table = np.round(np.arange(0.2, 2.01, 0.2), 6)
+    kas = table[np.unique(np.round(np.linspace(0, len(table) - 1, args.nfreq)).astype(int))]
     omega = np.sqrt(kas * G)
     depth = np.inf if args.depth == "inf" else float(args.depth)
     out = {"panels": mesh.nb_faces}
