@@ -52,10 +52,3 @@ def generalized_normals(panels: PanelArrays, rotation_center, dofs) -> np.ndarra
     r = panels.centers - np.asarray(rotation_center, dtype=float)[None, :]
     full = np.concatenate([panels.normals, np.cross(r, panels.normals)], axis=1)
     return np.ascontiguousarray(full[:, [DOF_INDEX[d] for d in dofs]])
-
-
-def generalized_quadrature_normals(panels: PanelArrays, rotation_center) -> np.ndarray:
-    """(n_panels, 4, 6) generalized normals at the Gauss points of each panel."""
-    r = panels.qpoints - np.asarray(rotation_center, dtype=float)[None, None, :]
-    n = np.broadcast_to(panels.normals[:, None, :], r.shape)
-    return np.concatenate([n, np.cross(r, n)], axis=2)

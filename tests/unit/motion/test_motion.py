@@ -23,12 +23,10 @@ def test_mass_matrix_parallel_axis_and_symmetry():
     np.testing.assert_allclose(mm, mm.T, atol=1e-14)
     r = g - c
     np.testing.assert_allclose(mm[3:, 3:], i_g - m * skew(r) @ skew(r), atol=1e-12)
-    # kinetic energy of a rigid motion equals the sum over a cloud of point masses
-    pts = g + rng.standard_normal((2000, 3)) * 0.0
+    # kinetic energy of a rigid motion of a point mass at G: (1/2) m |v + w x (G - c)|^2
     v = rng.standard_normal(6)
     vel = v[:3] + np.cross(v[3:], g - c)
     assert 0.5 * v @ rigid_body_mass_matrix(m, g, np.zeros((3, 3)), c) @ v == pytest.approx(0.5 * m * vel @ vel)
-    assert pts.shape == (2000, 3)
 
 
 def _random_problem(nw=4, nb=2):
