@@ -11,7 +11,6 @@ from __future__ import annotations
 import csv
 import io
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +19,7 @@ import xarray as xr
 from wavebody.bem.panels import DOF_INDEX
 from wavebody.dataset.dimensionless import dimensionless
 from wavebody.errors import WavebodyError
+from wavebody.io.meshfile import _atomic_write_text
 
 
 def _num(d) -> int:
@@ -68,10 +68,7 @@ def write_dimensionless_csv(path: str | os.PathLike[str], ds: xr.Dataset, *, ato
             w.writerow([f"{float(v):.10g}" for v in row])
     path = Path(path)
     try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        with os.fdopen(fd, "w", newline="") as fh:
-            fh.write(buf.getvalue())
-        os.replace(tmp, path)
+        _atomic_write_text(path, buf.getvalue())
     except OSError as exc:
         raise WavebodyError(f"cannot write {path}: {exc.strerror or exc}") from None
     return path
