@@ -20,6 +20,10 @@ class MeshReadError(MeshError):
     """A mesh file cannot be read; the message names the file and the line."""
 
 
+class ResultsReadError(WavebodyError):
+    """A results file (WAMIT numeric output...) cannot be read; the message names the file and line."""
+
+
 class CaseError(WavebodyError):
     """A case file (TOML) or option is invalid; the message names the key and allowed values."""
 

@@ -252,7 +252,7 @@ def test_write_mesh_options_and_formats(tmp_path):
     with pytest.raises(MeshError, match="isym"):
         write_mesh(tmp_path / "b.dat", mesh, ulen=3.0)
     with pytest.raises(MeshError, match=r"\.gdf"):
-        write_mesh(tmp_path / "b.stl", mesh)
+        write_mesh(tmp_path / "b.xyz", mesh)
     with pytest.raises(MeshError, match="0 or 1"):
         gdf.write(tmp_path / "c.gdf", mesh, isx=2)
 
@@ -293,12 +293,12 @@ def _raises(path: Path, *fragments: str, reader=read_mesh) -> str:
 def test_missing_file_and_unknown_extension(tmp_path):
     _raises(tmp_path / "nothere.gdf", "no such file")
     _raises(tmp_path / "nothere.pnl", "no such file")
-    message = _raises(write_text(tmp_path / "hull.stl", "solid\n"), ".stl")
+    message = _raises(write_text(tmp_path / "hull.xyz", "solid\n"), ".xyz")
     for ext in (".gdf", ".dat", ".pnl"):
         assert ext in message
     _raises(write_text(tmp_path / "noext", "x\n"), "no extension")
     with pytest.raises(MeshReadError, match="unknown mesh format"):
-        read_mesh(tmp_path / "hull.gdf", format="stl")
+        read_mesh(tmp_path / "hull.gdf", format="xyz")
     folder = tmp_path / "folder.gdf"
     folder.mkdir()
     _raises(folder, "directory")
