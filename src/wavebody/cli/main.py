@@ -1,4 +1,5 @@
-"""The ``wavebody`` command: ``wavebody run CASE.toml [-o DIR] [-q]``, ``wavebody demo [-o DIR]``.
+"""The ``wavebody`` command: ``wavebody run CASE.toml [-o DIR] [-q]``, ``wavebody demo [-o DIR]``,
+``wavebody mesh info|check|convert|plot ...`` (see :mod:`wavebody.cli.mesh_command`).
 
 Bad input (any :class:`~wavebody.errors.WavebodyError`) gives a one-line message on stderr and
 exit code 2; Ctrl-C gives exit code 130.
@@ -20,6 +21,7 @@ import warnings
 from collections.abc import Sequence
 
 import wavebody
+from wavebody.cli.mesh_command import add_mesh_parser, run_mesh_command
 from wavebody.errors import WavebodyError
 
 EXIT_OK = 0
@@ -51,6 +53,8 @@ def _parser() -> argparse.ArgumentParser:
                       help="output directory (default: demo_results)")
     demo.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no summary")
     demo.add_argument("-v", "--verbose", action="store_true", help="also print progress messages")
+
+    add_mesh_parser(sub)
     return parser
 
 
@@ -59,6 +63,8 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
 
 
 def _dispatch(args: argparse.Namespace) -> int:
+    if args.command == "mesh":
+        return run_mesh_command(args)
     from wavebody.cli.run import run_case, run_demo
 
     if args.command == "run":

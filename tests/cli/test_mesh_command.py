@@ -1,0 +1,248 @@
+"""Tests of ``wavebody mesh info|check|convert|plot``: output, exit codes and one-line errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wavebody.cli.main import main
+from wavebody.io.meshes import read_mesh, write_mesh
+from wavebody.io.meshfile import MeshFile
+from wavebody.mesh.mesh import Mesh
+from wavebody.mesh.shapes import box, sphere
+
+
+@pytest.fixture(scope="module")
+def hemisphere() -> Mesh:
+    return sphere(radius=1.0, panels=300)
+
+
+@pytest.fixture
+def files(tmp_path: Path, hemisphere: Mesh) -> dict[str, Path]:
+    """A clean hemisphere in the three native formats, a broken one and a half mesh."""
+    out = {}
+    for name in ("sphere.gdf", "sphere.dat", "sphere.pnl"):
+        write_mesh(tmp_path / name, hemisphere)
+        out[name] = tmp_path / name
+    holed = Mesh(hemisphere.vertices, np.delete(hemisphere.faces, [40, 41], axis=0)).flipped()
+    write_mesh(tmp_path / "broken.gdf", holed)
+    out["broken.gdf"] = tmp_path / "broken.gdf"
+    keep = np.all(hemisphere.corners[:, :, 1] >= -1e-12, axis=1)
+    write_mesh(tmp_path / "half.gdf", MeshFile(Mesh(hemisphere.vertices, hemisphere.faces[keep]), ("xz",)))
+    out["half.gdf"] = tmp_path / "half.gdf"
+    hull = sphere(radius=1.0, center=(0.0, 0.0, -3.0), panels=300).translated((0.0, 0.0, 2.5))
+    write_mesh(tmp_path / "hull.pnl", hull)
+    out["hull.pnl"] = tmp_path / "hull.pnl"
+    return out
+
+
+def run(capsys, *args) -> tuple[int, str, str]:
+    code = main([str(a) for a in args])
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+# ---------------------------------------------------------------------- info
+def test_info(capsys, files, hemisphere):
+    code, out, err = run(capsys, "mesh", "info", files["sphere.gdf"])
+    assert code == 0 and err == ""
+    assert "WAMIT .gdf" in out
+    assert f"panels              {hemisphere.nb_faces} (" in out
+    assert "quadrilaterals" in out and "triangles" in out
+    assert f"vertices            {hemisphere.nb_vertices}" in out
+    assert "bounding box        x -1 .. 1 m, y -1 .. 1 m, z -1 .. 0 m" in out
+    for label in ("wetted area", "volume", "waterplane area", "waterline length", "centre of buoyancy",
+                  "panel size", "symmetry            none declared", "mesh check          no problems found"):
+        assert label in out
+    volume = float(out.split("volume")[1].split()[0])
+    assert volume == pytest.approx(2.0 / 3.0 * np.pi, rel=0.03)
+    cob_z = float(out.split("centre of buoyancy")[1].split(")")[0].split(",")[2])
+    assert cob_z == pytest.approx(-3.0 / 8.0, rel=0.03)
+
+
+@pytest.mark.parametrize(("name", "label"), [("sphere.dat", "Nemoh .dat"), ("sphere.pnl", "HAMS .pnl")])
+def test_info_other_formats(capsys, files, name, label):
+    code, out, _ = run(capsys, "mesh", "info", files[name])
+    assert code == 0 and label in out
+
+
+def test_info_half_mesh_gives_whole_body_values(capsys, files, hemisphere):
+    code, out, _ = run(capsys, "mesh", "info", files["half.gdf"])
+    assert code == 0
+    assert "symmetry            y = 0 (the file holds half of the body" in out
+    assert "(whole body)" in out
+    volume = float(out.split("volume")[1].split()[0])
+    assert volume == pytest.approx(hemisphere.volume, rel=1e-5)
+
+
+def test_info_of_a_hull_above_water(capsys, files):
+    code, out, _ = run(capsys, "mesh", "info", files["hull.pnl"])
+    assert code == 0
+    assert "z -1.5 .. 0.5 m" in out
+    assert "(part below z = 0)" in out
+    assert "mesh check          1 error" in out
+
+
+# ---------------------------------------------------------------------- check
+def test_check_clean_mesh(capsys, files):
+    code, out, err = run(capsys, "mesh", "check", files["sphere.dat"], "--depth", "20", "--mass", "2100")
+    assert code == 0 and err == ""
+    assert out.strip().splitlines() == [f"{files['sphere.dat']}: no problems found (288 panels, 289 vertices)"]
+
+
+def test_check_broken_mesh(capsys, files):
+    code, out, err = run(capsys, "mesh", "check", files["broken.gdf"])
+    assert code == 2
+    lines = out.strip().splitlines()
+    assert any("error [inward_normals]: normals point into the body" in line for line in lines)
+    assert any("error [hole]: the mesh has 1 hole below the waterline" in line and "(x, y, z) = (" in line
+               for line in lines)
+    assert lines[-1].endswith("2 errors (286 panels)")
+    assert all(line.startswith(str(files["broken.gdf"])) for line in lines)
+
+
+def test_check_warnings_alone_exit_zero(capsys, tmp_path, hemisphere):
+    path = tmp_path / "mm.gdf"
+    write_mesh(path, Mesh(hemisphere.vertices * 1000.0, hemisphere.faces))
+    code, out, _ = run(capsys, "mesh", "check", path)
+    assert code == 0
+    assert "warning [units]" in out and "millimetres" in out
+    code, out, _ = run(capsys, "mesh", "check", path, "--mass", "2100")
+    assert code == 0 and "against mass 2100 kg: is the mesh in millimetres?" in out
+
+
+def test_check_depth_and_clip(capsys, files):
+    code, out, _ = run(capsys, "mesh", "check", files["hull.pnl"])
+    assert code == 2 and "error [above_free_surface]" in out and "z = 0.5 m" in out
+    code, out, _ = run(capsys, "mesh", "check", files["hull.pnl"], "--clip")
+    assert code == 0 and "no problems found" in out and "clipped at z = 0" in out
+    code, out, _ = run(capsys, "mesh", "check", files["hull.pnl"], "--clip", "--depth", "1")
+    assert code == 2 and "error [below_sea_bed]" in out and "water depth 1 m" in out
+
+
+def test_check_uses_the_declared_symmetry(capsys, files):
+    code, out, _ = run(capsys, "mesh", "check", files["half.gdf"])
+    assert code == 0 and "no problems found" in out
+
+
+def test_check_bad_option_value(capsys, files):
+    code, out, err = run(capsys, "mesh", "check", files["sphere.gdf"], "--depth", "-3")
+    assert code == 2 and out == ""
+    assert err.strip() == "wavebody: error: water_depth = -3.0: must be positive (m) or inf"
+
+
+# ---------------------------------------------------------------------- convert
+@pytest.mark.parametrize(("source", "target"), [("sphere.gdf", "out.dat"), ("sphere.dat", "out.pnl"),
+                                                ("sphere.pnl", "out.gdf")])
+def test_convert_round_trip(capsys, files, tmp_path, hemisphere, source, target):
+    out_path = tmp_path / target
+    code, out, err = run(capsys, "mesh", "convert", files[source], out_path)
+    assert code == 0 and err == ""
+    assert f"wrote {hemisphere.nb_faces} panels" in out
+    back = read_mesh(out_path).mesh
+    assert back.nb_faces == hemisphere.nb_faces
+    assert np.allclose(back.corners, hemisphere.corners, atol=1e-6)
+
+
+def test_convert_keeps_symmetry(capsys, files, tmp_path):
+    code, _, _ = run(capsys, "mesh", "convert", files["half.gdf"], tmp_path / "half.dat")
+    assert code == 0
+    assert read_mesh(tmp_path / "half.dat").symmetry == ("xz",)
+
+
+def test_convert_with_clip(capsys, files, tmp_path):
+    out_path = tmp_path / "wet.gdf"
+    code, out, _ = run(capsys, "mesh", "convert", files["hull.pnl"], out_path, "--clip")
+    assert code == 0 and "clipped at z = 0" in out
+    wet = read_mesh(out_path).mesh
+    assert wet.vertices[:, 2].max() <= 1e-12
+    assert wet.nb_faces < read_mesh(files["hull.pnl"]).mesh.nb_faces
+
+
+def test_convert_unknown_extension(capsys, files, tmp_path):
+    code, out, err = run(capsys, "mesh", "convert", files["sphere.gdf"], tmp_path / "out.nosuchformat")
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1
+    assert err.startswith("wavebody: error: ") and "out.nosuchformat" in err and ".gdf" in err
+    assert not (tmp_path / "out.nosuchformat").exists()
+
+
+def test_convert_into_a_missing_folder(capsys, files, tmp_path):
+    code, _, err = run(capsys, "mesh", "convert", files["sphere.gdf"], tmp_path / "nowhere" / "out.dat")
+    assert code == 2
+    assert err.count("\n") == 1 and err.startswith("wavebody: error: ")
+
+
+# ---------------------------------------------------------------------- plot
+def test_plot_default_output(capsys, files, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(capsys, "mesh", "plot", files["sphere.gdf"])
+    assert code == 0 and err == ""
+    png = tmp_path / "sphere.png"
+    assert png.stat().st_size > 10_000
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "sphere.png" in out
+
+
+def test_plot_with_normals_and_output(capsys, files, tmp_path):
+    target = tmp_path / "view.png"
+    code, _, _ = run(capsys, "mesh", "plot", files["half.gdf"], "-o", target, "--normals", "--mirror")
+    assert code == 0
+    assert target.stat().st_size > 10_000
+
+
+def test_plot_bad_image_extension(capsys, files, tmp_path):
+    code, _, err = run(capsys, "mesh", "plot", files["sphere.gdf"], "-o", tmp_path / "view.jpg")
+    assert code == 2
+    assert err.count("\n") == 1 and "view.jpg" in err and ".png" in err
+
+
+def test_plot_function_directly(tmp_path):
+    from wavebody.plots.mesh import plot_mesh
+
+    path = plot_mesh(box(size=(2.0, 1.0, 1.0), panels=200), tmp_path / "box.png", normals=True, title="a box")
+    assert path == tmp_path / "box.png" and path.stat().st_size > 10_000
+
+
+# ---------------------------------------------------------------------- errors and help
+@pytest.mark.parametrize("command", ["info", "check", "plot"])
+def test_missing_file(capsys, tmp_path, command):
+    missing = tmp_path / "missing.gdf"
+    code, out, err = run(capsys, "mesh", command, missing)
+    assert code == 2 and out == ""
+    assert err == f"wavebody: error: {missing}: no such file\n"
+
+
+def test_unknown_input_extension(capsys, tmp_path):
+    path = tmp_path / "hull.nosuchformat"
+    path.write_text("1 2 3\n")
+    code, _, err = run(capsys, "mesh", "info", path)
+    assert code == 2
+    assert err.startswith("wavebody: error: ") and err.count("\n") == 1 and "hull.nosuchformat" in err
+
+
+def test_unreadable_content(capsys, tmp_path):
+    path = tmp_path / "bad.gdf"
+    path.write_text("title\nnot a number\n")
+    code, _, err = run(capsys, "mesh", "check", path)
+    assert code == 2
+    assert err.startswith("wavebody: error: ") and "bad.gdf" in err and err.count("\n") == 1
+
+
+def test_help_texts(capsys):
+    assert main(["mesh", "--help"]) == 0
+    out = capsys.readouterr().out
+    for sub in ("info", "check", "convert", "plot"):
+        assert sub in out
+    assert main(["mesh", "check", "--help"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "--depth" in out and "--mass" in out and "exit code" in out
+    assert main(["--help"]) == 0
+    assert "mesh" in capsys.readouterr().out
+
+
+def test_mesh_without_subcommand(capsys):
+    assert main(["mesh"]) == 2
+    assert "SUBCOMMAND" in capsys.readouterr().err
