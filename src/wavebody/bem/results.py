@@ -38,6 +38,26 @@ class RawResults:
         Number of hull panels.
     settings : dict
         Solver settings (formulation, quadrature...) recorded as dataset attributes.
+    panel_size : float
+        Largest panel diameter (m), for the resolution check against the wavelength.
+    body_size : float
+        Largest extent of the mesh (m): the length that makes moments comparable with forces in
+        the validity residuals.
+    kochin_theta : (n_theta,) float
+        Uniform directions (rad) of the Kochin functions; empty when they were not computed.
+    kochin_radiation : (n_omega, n_dof, n_theta) complex
+        Kochin functions of the radiation potentials (unit velocity), m^3/s (divided by cosh kh
+        in finite depth); NaN at omega = 0 and inf.
+    kochin_diffraction : (n_omega, n_dir, n_theta) complex
+        Kochin functions of the diffraction potentials (unit wave amplitude), m^3/s.
+    far_field_damping : (n_omega, n_dof, n_dof) float
+        Damping from the far-field energy flux of the Kochin functions.
+    newman_damping : (n_omega, n_dof) float
+        B_jj from Newman's relation with the directly computed excitation over all headings.
+    irregular_wavenumbers : (m,) float
+        Estimated irregular wavenumbers K = omega^2/g (1/m) in the range of the sweep.
+    lid_used : (n_omega,) bool
+        Whether the frequency was solved with the lid (extended integral equation).
     """
 
     omega: np.ndarray
@@ -54,6 +74,15 @@ class RawResults:
     rotation_center: np.ndarray
     nb_panels: int
     settings: dict = field(default_factory=dict)
+    body_size: float = float("nan")
+    panel_size: float = float("nan")
+    kochin_theta: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    kochin_radiation: np.ndarray | None = None
+    kochin_diffraction: np.ndarray | None = None
+    far_field_damping: np.ndarray | None = None
+    newman_damping: np.ndarray | None = None
+    irregular_wavenumbers: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    lid_used: np.ndarray | None = None
 
     @property
     def excitation_force(self) -> np.ndarray:

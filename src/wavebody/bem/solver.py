@@ -26,8 +26,10 @@ from wavebody.bem.linear import factor_and_solve
 from wavebody.bem.panels import PanelArrays, generalized_normals, DOF_INDEX
 from wavebody.bem.rankine_matrices import rankine_influence, rankine_matrices
 from wavebody.bem.results import DOF_NAMES, RawResults
+from wavebody.checks.preflight import preflight
 from wavebody.errors import SolverError
 from wavebody.mesh.mesh import Mesh
+from wavebody.post.kochin import far_field_damping, kochin_angles, kochin_functions, newman_damping
 from wavebody.waves.dispersion import wavenumber
 from wavebody.waves.incident import incident_gradient, incident_potential
 
@@ -41,6 +43,16 @@ LID_SAFETY = 0.9
 # direct excitation differ by more than this (otherwise the plain equation is kept: the lid's
 # discrete interior identity costs a few tenths of a per cent near the waterline).
 HASKIND_LID_RTOL = 5e-3
+# ... and always within this relative distance of an estimated irregular wavenumber.
+LID_BAND = 0.08
+
+
+def newman_headings(k: float, radius: float) -> np.ndarray:
+    """Uniform headings (rad) over [0, 2 pi) on which the trapezoidal rule integrates |X(beta)|^2
+    of a body of horizontal radius ``radius`` (m) at wavenumber ``k``: its Fourier modes reach
+    about 2 (k radius + 6)."""
+    n = max(16, 2 * int(np.ceil(k * radius)) + 16)
+    return np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
 
 
 def _potentials(formulation: str, s: np.ndarray, x: np.ndarray, vn: np.ndarray, label: str) -> np.ndarray:
@@ -88,7 +100,7 @@ class _Block:
 
 
 def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.ndarray, label: str) -> np.ndarray:
-    """Hull potentials from the extended integral equation with a source layer mu on the lid L.
+    """Hull potentials phi and lid sources mu from the extended integral equation.
 
     For x_i on the hull S and x_m on L (z = 0 inside the waterline):
 
@@ -108,7 +120,8 @@ def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.
     top[np.diag_indices(n)] += 0.5
     matrix = np.concatenate([top, np.concatenate([x_ls, s_ll], axis=1)], axis=0)
     rhs = np.concatenate([s @ vn, s_ls @ vn], axis=0)
-    return factor_and_solve(matrix, rhs, label=label)[:n]
+    solution = factor_and_solve(matrix, rhs, label=label)
+    return solution[:n], solution[n:]
 
 
 def _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn_area):
@@ -140,7 +153,8 @@ def _haskind_flag(loads, dofs, size: float, rtol: float = HASKIND_LID_RTOL) -> b
 def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float] = (0.0,), rho: float = 1025.0,
           g: float = 9.81, water_depth: float = np.inf, rotation_center=(0.0, 0.0, 0.0),
           dofs: Sequence[str] = DOF_NAMES, formulation: str = "direct", irregular_frequency_removal: bool = True,
-          lid: Mesh | None = None, progress: bool = False) -> RawResults:
+          lid: Mesh | None = None, progress: bool = False, diagnostics: bool = True,
+          check: bool = True) -> RawResults:
     """Added mass, damping and excitation of a rigid body for a sweep of frequencies.
 
     Parameters
@@ -170,14 +184,24 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         :func:`_potentials_with_lid`).
     progress : bool
         Show a progress bar over frequencies.
+    diagnostics : bool
+        Also compute what the validity checks need (the default): the Kochin functions and the
+        far-field damping, the excitation over a uniform set of headings for Newman's relation
+        (extra right-hand sides of the same factorisation) and the estimated irregular
+        frequencies, which also decide where the lid is used.
+    check : bool
+        Run the pre-flight checks (:mod:`wavebody.checks.preflight`: panel size against the
+        wavelength, depth, memory and time) and issue one grouped warning (the default).
 
     Returns
     -------
     RawResults
     """
     from wavebody.bem.wave_matrices import placeholder_finite_depth_table
+    from wavebody.bem.irregular import irregular_wavenumbers
     from wavebody.green.finite_depth import prepare_finite_depth
     from wavebody.green.infinite_depth import load_deep_water_table
+    from wavebody.mesh.lid import lid_mesh, lowest_irregular_wavenumber, waterline_loops
 
     if formulation not in FORMULATIONS:
         raise SolverError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
@@ -205,6 +229,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             raise SolverError("the zero- and infinite-frequency limits are available in deep water only (in finite "
                               "depth the heave added mass grows without bound as omega -> 0)")
 
+    if check:
+        preflight(mesh, omega=omegas, water_depth=water_depth)
     p = PanelArrays.from_mesh(mesh)
     nrm = generalized_normals(p, rotation_center, dofs)
     want_d = formulation == "direct"
@@ -214,18 +240,20 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     if lid is not None and formulation != "direct":
         raise SolverError("irregular-frequency removal (a lid) is implemented for the direct formulation only")
     if lid is None and irregular_frequency_removal and formulation == "direct":
-        from wavebody.mesh.lid import lid_mesh
-
         lid = lid_mesh(mesh)
     elif irregular_frequency_removal and formulation != "direct":
         log.warning("irregular-frequency removal needs the direct formulation; the source formulation runs without")
     # the lid is only needed from just below the lowest possible irregular frequency up
-    k_lid = 0.0
-    if lid is not None and lid.nb_faces > 0:
-        from wavebody.mesh.lid import lowest_irregular_wavenumber
-
+    finite_w = omegas[np.isfinite(omegas) & (omegas > 0)]
+    k_top = float(np.max(finite_w) ** 2 / g) if finite_w.size else 0.0
+    k_lid = np.inf
+    irregular = np.zeros(0)
+    if waterline_loops(mesh):
         k_lid = LID_SAFETY * lowest_irregular_wavenumber(mesh)
-    if lid is not None and lid.nb_faces > 0 and np.any(np.isfinite(omegas) & (omegas**2 / g >= k_lid)):
+        if diagnostics and k_top >= k_lid:
+            irregular = irregular_wavenumbers(mesh, water_depth=water_depth, k_max=1.2 * k_top,
+                                              hull_sources=None if finite else s0)
+    if lid is not None and lid.nb_faces > 0 and k_top >= k_lid:
         lid_panels = PanelArrays.from_mesh(lid)
         blocks = {"SL": _Block(p, lid_panels, want_d, water_depth), "LS": _Block(lid_panels, p, want_d, water_depth),
                   "LL": _Block(lid_panels, lid_panels, want_d, water_depth)}
@@ -242,6 +270,14 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     weighted = nrm * p.areas[:, None]  # (n, nd): n_i dS
     lid_used = np.zeros(nw, dtype=bool)
     size = float(np.ptp(mesh.vertices, axis=0).max())
+    radius = float(np.sqrt((mesh.vertices[:, 0] ** 2 + mesh.vertices[:, 1] ** 2).max()))
+    k_max = float(wavenumber(np.sqrt(k_top * g), water_depth, g)) if k_top > 0 else 0.0
+    theta = kochin_angles(k_max, radius) if diagnostics else np.zeros(0)
+    nt = theta.size
+    kochin_rad = np.full((nw, nd, nt), np.nan + 0j)
+    kochin_dif = np.full((nw, nb, nt), np.nan + 0j)
+    far_field = np.full((nw, nd, nd), np.nan)
+    newman = np.full((nw, nd), np.nan)
 
     iterator = range(nw)
     if progress:
@@ -263,21 +299,37 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         ftab = tuple(prepare_finite_depth(w, water_depth, g)) if finite else ftab_deep
         kq = max(k, big_k)
         s, x = hull.matrices(kq, tab, ftab)
+        # the user's headings, then (for Newman's relation) a uniform set over the full circle
+        extra = newman_headings(k, radius) if diagnostics else np.zeros(0)
+        heads = np.concatenate([betas, extra])
         # Neumann data: radiation (n_j) and diffraction (-dphi_I/dn, panel-averaged over the Gauss rule)
-        grads = np.stack([incident_gradient(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in betas])
+        grads = np.stack([incident_gradient(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
         dphi_dn = np.einsum("bnqk,nk,nq->bn", grads, p.normals, p.qweights) / p.areas[None, :]
-        phi_inc = np.stack([incident_potential(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in betas])
+        phi_inc = np.stack([incident_potential(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
         phi_inc_mean = np.einsum("bnq,nq->bn", phi_inc, p.qweights) / p.areas[None, :]
         rhs = np.concatenate([nrm.astype(complex), -dphi_dn.T], axis=1)
         phi = _potentials(formulation, s, x, rhs, label)
         loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
-        if lid_panels is not None and big_k >= k_lid and _haskind_flag(loads, dofs, size):
+        mu = None
+        near = bool(np.any(np.abs(big_k - irregular) <= LID_BAND * irregular))
+        if lid_panels is not None and big_k >= k_lid and (near or _haskind_flag(loads, dofs, size)):
             # near an irregular frequency: solve again with the lid (extended integral equation)
-            phi = _potentials_with_lid(s, x, {key: b.matrices(kq, tab, ftab) for key, b in blocks.items()}, rhs,
-                                       label)
+            phi, mu = _potentials_with_lid(s, x, {key: b.matrices(kq, tab, ftab) for key, b in blocks.items()},
+                                           rhs, label)
             loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
             lid_used[iw] = True
-        added[iw], damping[iw], diff[iw], fk[iw], hask[iw] = loads
+        added[iw], damping[iw], d_all, fk_all, h_all = loads
+        diff[iw], fk[iw], hask[iw] = d_all[:nb], fk_all[:nb], h_all[:nb]
+        if diagnostics:
+            dn = np.concatenate([nrm, -dphi_dn[:nb].T], axis=1)
+            h = kochin_functions(theta, k, water_depth, p.qpoints, p.qweights, p.normals, phi[:, :nd + nb], dn)
+            if mu is not None:  # the far field of the lid's source layer: phi = ... - int_L G mu
+                h -= kochin_functions(theta, k, water_depth, lid_panels.qpoints, lid_panels.qweights,
+                                      lid_panels.normals, np.zeros_like(mu[:, :nd + nb]), mu[:, :nd + nb])
+            kochin_rad[iw], kochin_dif[iw] = h[:nd], h[nd:]
+            far_field[iw] = far_field_damping(h[:nd], theta, omega=w, k=k, water_depth=water_depth, rho=rho, g=g)
+            newman[iw] = newman_damping(fk_all[nb:] + d_all[nb:], omega=w, k=k, water_depth=water_depth, rho=rho,
+                                        g=g)
         log.debug("solved %s", label)
 
     return RawResults(
@@ -287,5 +339,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         nb_panels=p.n, settings={"formulation": formulation, "green_function": "finite_depth" if finite else "deep_water",
                                  "lid_panels": 0 if lid_panels is None else lid_panels.n,
                                  "lid_from_wavenumber": float(k_lid) if lid_panels is not None else -1.0,
-                                 "lid_used": lid_used.astype(int).tolist()},
+                                 "lid_used": lid_used.astype(int).tolist(), "diagnostics": bool(diagnostics)},
+        body_size=size, panel_size=float(2.0 * p.radii.max()), kochin_theta=theta, kochin_radiation=kochin_rad if diagnostics else None,
+        kochin_diffraction=kochin_dif if diagnostics else None, far_field_damping=far_field if diagnostics else None,
+        newman_damping=newman if diagnostics else None, irregular_wavenumbers=irregular, lid_used=lid_used,
     )

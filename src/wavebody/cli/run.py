@@ -191,6 +191,10 @@ def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, qu
     elapsed = time.perf_counter() - start
     if not quiet:
         print(_summary(case, ds.sizes, int(raw.nb_panels), path, elapsed))
+        from wavebody.dataset.report import validity_report
+
+        report = validity_report(ds)
+        print("\n".join(report) if report else "No frequency flagged by the validity checks.")
         if motion_note:
             print(motion_note)
     return path

@@ -109,6 +109,34 @@ def _check_shapes(raw: RawResults) -> tuple[np.ndarray, np.ndarray]:
     return omega, beta
 
 
+def _add_diagnostics(raw: RawResults, coords: dict[str, Any], data_vars: dict[str, Any]) -> None:
+    """Kochin functions, far-field damping, residuals, flags and estimated irregular frequencies."""
+    from wavebody.checks.consistency import THRESHOLDS, diagnostics
+
+    irregular = np.sqrt(np.asarray(raw.irregular_wavenumbers, dtype=np.float64) * float(raw.g))
+    coords["irregular_frequency"] = ("irregular_frequency", irregular, _attrs("irregular_frequency"))
+    if raw.kochin_radiation is not None and np.size(raw.kochin_theta) > 0:
+        coords["theta"] = ("theta", np.asarray(raw.kochin_theta, dtype=np.float64), _attrs("theta"))
+        data_vars["kochin"] = (("omega", "radiating_dof", "theta"),
+                               np.asarray(raw.kochin_radiation, dtype=np.complex128), _attrs("kochin"))
+        data_vars["kochin_diffraction"] = (("omega", "wave_direction", "theta"),
+                                           np.asarray(raw.kochin_diffraction, dtype=np.complex128),
+                                           _attrs("kochin_diffraction"))
+    if raw.far_field_damping is not None:
+        data_vars["far_field_damping"] = (("omega", "influenced_dof", "radiating_dof"),
+                                          np.asarray(raw.far_field_damping, dtype=np.float64),
+                                          _attrs("far_field_damping"))
+    dims = {"haskind_residual": ("omega", "wave_direction", "influenced_dof"),
+            "energy_balance_residual": ("omega", "radiating_dof"), "newman_residual": ("omega", "radiating_dof")}
+    for name, values in diagnostics(raw).items():
+        attrs = _attrs(name)
+        if name in THRESHOLDS:
+            attrs["threshold"] = THRESHOLDS[name]
+        data_vars[name] = (dims.get(name, ("omega",)), values, attrs)
+    lid = np.zeros(len(raw.omega), dtype=bool) if raw.lid_used is None else np.asarray(raw.lid_used, dtype=bool)
+    data_vars["lid_used"] = (("omega",), lid, _attrs("lid_used"))
+
+
 def build_dataset(raw: RawResults, *, length_scale: float = 1.0, statics=None, rao=None) -> xr.Dataset:
     """Assemble the results dataset (DESIGN.md section 3) from the solver's raw arrays.
 
@@ -206,6 +234,7 @@ def build_dataset(raw: RawResults, *, length_scale: float = 1.0, statics=None, r
     if rao is not None:
         data_vars["rao"] = (("omega", "wave_direction", "radiating_dof"), np.asarray(rao, dtype=np.complex128),
                             _attrs("rao"))
+    _add_diagnostics(raw, coords, data_vars)
     attrs: dict[str, Any] = {
         "nb_panels": int(raw.nb_panels),
         "length_scale": float(length_scale),

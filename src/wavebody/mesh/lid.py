@@ -151,7 +151,8 @@ def lid_mesh(hull: Mesh, *, panel_size: float | None = None, margin: float | Non
                     else:
                         quad = [piece[0], piece[k], piece[k + 1], piece[k + 1]]
                         k += 1
-                    panels.append([[p[0], p[1], 0.0] for p in quad])
+                    if abs(_signed_area(np.array(quad))) > 1e-9 * cell_area:  # no slivers from clipping
+                        panels.append([[p[0], p[1], 0.0] for p in quad])
     if not panels:
         return None
     return Mesh.from_panels(np.array(panels, dtype=float), name=f"{hull.name}_lid")

@@ -1,0 +1,136 @@
+"""Estimated irregular frequencies of a surface-piercing hull.
+
+The boundary-integral equations of the exterior problem fail at the eigenvalues K = omega^2 / g
+of the *interior* problem (John 1950): a potential phi harmonic in the region D enclosed by the
+hull S and its interior waterplane L, with
+
+    phi = 0 on S,      dphi/dz = K phi on L.
+
+They do not depend on the water depth outside the body (the sea bed only matters for a column
+standing on it, where it closes D with dphi/dz = 0; its Rankine image is then included).
+
+Discretisation: with Gamma = 1/r (plus the sea-bed image in finite depth), q = dphi/dnu on S and
+psi = phi on L (nu the outward normal of D: -n on the hull, +z on L), Green's identity at the
+collocation points of S and L gives
+
+    S_SS q = (D_SL - K S_SL) psi,        2 pi psi = S_LS q + K S_LL psi - D_LL psi,
+
+(D_LL vanishes on the flat lid for 1/r itself, not for the sea-bed image), so K solves the
+generalized eigenproblem of the lid unknowns
+
+    (2 pi I + D_LL - S_LS S_SS^-1 D_SL) psi = K (S_LL - S_LS S_SS^-1 S_SL) psi.
+
+Cost: one real LU of the hull's Rankine matrix and an eigenproblem of the lid size. For
+Garrison's cylinder (T/a = 0.5) the exact values are nu = j_mn coth(j_mn T/a) = 2.882 (m = 0),
+4.002 (m = 1), 5.196 (m = 2), 5.564 (m = 0); at 1000 hull panels this gives them within 1 %.
+
+Example
+-------
+>>> from wavebody.mesh.shapes import vertical_cylinder
+>>> from wavebody.bem.irregular import irregular_wavenumbers
+>>> k = irregular_wavenumbers(vertical_cylinder(1.0, draft=0.5, panels=600), k_max=4.5)
+>>> [round(float(v), 1) for v in k]  # doctest: +SKIP
+[2.9, 4.0, 4.0]
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+
+from wavebody.mesh.mesh import Mesh
+
+__all__ = ["irregular_wavenumbers", "MAX_LID_PANELS"]
+
+#: Largest number of lid cells used for the estimate (the waterplane is covered by cells the size
+#: of the waterline edges unless that would take more).
+MAX_LID_PANELS = 500
+
+
+def _waterplane_area(hull: Mesh) -> float:
+    """Waterplane area (m^2) from the hull panels: -sum n_z dS (0 for a hull open on the sea bed)."""
+    return abs(float(-np.sum(hull.normals[:, 2] * hull.areas)))
+
+
+def _influence(field_points: np.ndarray, field_normals: np.ndarray, src: Mesh, water_depth: float):
+    """(S, D): integrals over the panels of ``src`` of 1/r and d(1/r)/dn_src, at ``field_points``."""
+    from wavebody.bem.panels import PanelArrays
+    from wavebody.bem.rankine_matrices import rankine_influence
+
+    p = PanelArrays.from_mesh(src)
+    args = (np.ascontiguousarray(field_points), np.ascontiguousarray(field_normals), p.centers, p.normals,
+            p.corners, p.radii, p.qpoints, p.qweights)
+    s, d = rankine_influence(*args, False, 0.0, True)
+    if np.isfinite(water_depth):
+        s_b, d_b = rankine_influence(*args, True, -float(water_depth), True)
+        s, d = s + s_b, d + d_b
+    return s, d
+
+
+def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: float | None = None,
+                          lid: Mesh | None = None, hull_sources: np.ndarray | None = None) -> np.ndarray:
+    """The irregular wavenumbers K = omega^2 / g (1/m) of ``hull``, sorted, up to ``k_max``.
+
+    Parameters
+    ----------
+    hull : Mesh
+        Wetted surface (z <= 0), normals out of the body.
+    water_depth : float
+        Depth h (m), ``inf`` for deep water; only matters for a hull open on the sea bed.
+    k_max : float, optional
+        Largest K returned (1/m); by default all that the lid resolves (K below pi / lid panel
+        size).
+    lid : Mesh, optional
+        Panels covering the whole interior waterplane; by default
+        :func:`wavebody.mesh.lid.lid_mesh` with no margin, cells the size of the waterline edges
+        (at most about :data:`MAX_LID_PANELS` of them).
+    hull_sources : (n, n) float, optional
+        The hull's own 1/r panel integrals at its centroids, if already computed (the solver's
+        Rankine matrix); saves one assembly.
+
+    Returns
+    -------
+    (m,) float
+        Estimated K values; empty for a fully submerged body. Each value is repeated as often as
+        its multiplicity (the m >= 1 modes of a body of revolution come in pairs, slightly split
+        by the mesh).
+    """
+    from wavebody.mesh.clipping import waterline_segments
+    from wavebody.mesh.lid import lid_mesh, waterline_loops
+
+    if lid is None:
+        if not waterline_loops(hull):
+            return np.zeros(0)
+        seg = waterline_segments(hull)
+        size = float(np.mean(np.linalg.norm(seg[:, 1] - seg[:, 0], axis=1)))
+        size = max(size, np.sqrt(_waterplane_area(hull) / MAX_LID_PANELS))
+        lid = lid_mesh(hull, panel_size=size, margin=0.0)
+    if lid is None or lid.nb_faces == 0:
+        return np.zeros(0)
+    # the sea-bed image closes the interior region only for a hull standing on the bed
+    if not (np.isfinite(water_depth) and hull.vertices[:, 2].min() <= -water_depth * (1.0 - 1e-6)):
+        water_depth = np.inf
+    lid_normals = np.tile([0.0, 0.0, 1.0], (lid.nb_faces, 1))
+    if np.any(lid.normals[:, 2] < 0):  # orient the lid up (outward of the interior region)
+        lid = lid.flipped() if np.all(lid.normals[:, 2] < 0) else lid
+    hull_normals = -hull.normals  # outward normal of the interior region
+    # rows: hull collocation points; columns: hull panels (with normals reversed) or lid panels
+    if hull_sources is not None and not np.isfinite(water_depth):
+        s_ss = hull_sources
+    else:
+        s_ss, _ = _influence(hull.centers, hull_normals, hull, water_depth)
+    s_sl, d_sl = _influence(hull.centers, hull_normals, lid, water_depth)
+    s_ls, _ = _influence(lid.centers, lid_normals, hull, water_depth)
+    s_ll, d_ll = _influence(lid.centers, lid_normals, lid, water_depth)
+    # d_sl is the derivative along the lid panels' own normals (+z after the orientation above)
+    lu = scipy.linalg.lu_factor(s_ss, check_finite=False)
+    t_d = scipy.linalg.lu_solve(lu, d_sl, check_finite=False)
+    t_s = scipy.linalg.lu_solve(lu, s_sl, check_finite=False)
+    p = 2.0 * np.pi * np.eye(lid.nb_faces) + d_ll - s_ls @ t_d
+    q = s_ll - s_ls @ t_s
+    values = scipy.linalg.eigvals(p, q, check_finite=False)
+    values = values[np.isfinite(values)]
+    real = values.real[(np.abs(values.imag) <= 1e-3 * np.abs(values)) & (values.real > 0)]
+    size = float(np.sqrt(np.mean(lid.areas)))
+    limit = np.pi / size if k_max is None else float(k_max)
+    return np.sort(real[real <= limit])

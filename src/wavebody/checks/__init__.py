@@ -1,0 +1,1 @@
+"""Validity checks: estimated irregular frequencies, consistency residuals, pre-flight warnings."""

@@ -1,0 +1,120 @@
+"""Pre-flight checks of a sweep, before any matrix is built: one grouped warning.
+
+Checked: the largest panel against the shortest wavelength, the water depth against the
+wavelengths and the body's clearance above the sea bed, and the memory and time the sweep will
+take (from the panel count, by the cost model of the benchmarks: assembly ~ N^2, LU ~ N^3).
+
+Example
+-------
+>>> from wavebody.mesh.shapes import sphere
+>>> from wavebody.checks.preflight import preflight_problems
+>>> preflight_problems(sphere(1.0, panels=100), omega=[20.0], water_depth=float("inf"))[0][:40]
+'panels too coarse: the largest is 0.578 '
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import warnings
+from collections.abc import Sequence
+
+import numpy as np
+
+from wavebody.checks.consistency import PANELS_PER_WAVELENGTH_WARN
+from wavebody.errors import WavebodyWarning
+from wavebody.mesh.mesh import Mesh
+from wavebody.waves.dispersion import wavenumber
+
+__all__ = ["preflight_problems", "preflight", "estimate_cost"]
+
+log = logging.getLogger(__name__)
+
+# cost model, fitted on the benchmarks (2 cores): seconds per frequency = A N^2 + B N^3 (deep water)
+_ASSEMBLY_S_PER_N2 = 4.0e-7
+_SOLVE_S_PER_N3 = 3.5e-11
+_FINITE_DEPTH_FACTOR = 1.8
+# bytes held at once: Rankine matrices (6 real N x N) and a frequency's complex S, X and LU (3 N x N)
+_BYTES_PER_N2 = 6 * 8 + 3 * 16
+#: Warn when the estimated memory exceeds this fraction of the machine's memory, or the time this.
+MEMORY_FRACTION_WARN = 0.5
+TIME_WARN_S = 3600.0
+
+
+def _physical_memory() -> float | None:
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - platform without sysconf
+        return None
+
+
+def estimate_cost(n_panels: int, n_frequencies: int, *, finite_depth: bool = False) -> tuple[float, float]:
+    """(peak memory in bytes, wall time in seconds) estimated for a sweep on ``n_panels`` panels."""
+    n = float(n_panels)
+    per_freq = _ASSEMBLY_S_PER_N2 * n * n * (_FINITE_DEPTH_FACTOR if finite_depth else 1.0) + _SOLVE_S_PER_N3 * n ** 3
+    return _BYTES_PER_N2 * n * n, per_freq * n_frequencies
+
+
+def preflight_problems(mesh: Mesh, *, omega: Sequence[float], water_depth: float, n_extra: int = 0) -> list[str]:
+    """The problems found before solving, one sentence each (empty when all is well).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The hull (wetted surface).
+    omega : sequence of float
+        Frequencies of the sweep (rad/s).
+    water_depth : float
+        Depth (m) or ``inf``.
+    n_extra : int
+        Panels added to the system (a lid), for the memory and time estimate.
+    """
+    problems: list[str] = []
+    w = np.asarray(omega, dtype=float)
+    regular = w[np.isfinite(w) & (w > 0)]
+    size = float(2.0 * mesh.radii.max())
+    g = 9.81
+    if regular.size:
+        k_top = float(np.asarray(wavenumber(regular.max(), water_depth, g)))
+        wavelength = 2.0 * np.pi / k_top
+        ppw = wavelength / size
+        if ppw < PANELS_PER_WAVELENGTH_WARN:
+            worst = int(np.argmax(mesh.radii))
+            # highest frequency with at least the recommended resolution (deep-water estimate)
+            w_ok = np.sqrt(g * 2.0 * np.pi / (PANELS_PER_WAVELENGTH_WARN * size))
+            problems.append(
+                f"panels too coarse: the largest is {size:.3g} m (panel {worst}) against a wavelength of "
+                f"{wavelength:.3g} m at omega = {regular.max():.4g} rad/s, {ppw:.1f} panels per wavelength "
+                f"(at least {PANELS_PER_WAVELENGTH_WARN:g} are needed; results above about omega = {w_ok:.3g} rad/s "
+                f"are unreliable)")
+        if np.isfinite(water_depth):
+            k_low = float(np.asarray(wavenumber(regular.min(), water_depth, g)))
+            if k_low * water_depth > 10.0:
+                problems.append(
+                    f"water depth {water_depth:.4g} m is more than 1.6 times the longest wavelength "
+                    f"({2 * np.pi / k_low:.3g} m): deep water gives the same results to better than 1e-4 at lower "
+                    f"cost (depth = inf)")
+            gap = float(mesh.vertices[:, 2].min() + water_depth)
+            if 0.0 < gap < 0.5 * size:
+                problems.append(
+                    f"the body's lowest point is {gap:.3g} m above the sea bed, less than half the largest panel "
+                    f"({size:.3g} m): refine the panels near the bed, or let the body stand on it")
+    memory, seconds = estimate_cost(mesh.nb_faces + n_extra, regular.size, finite_depth=bool(np.isfinite(water_depth)))
+    total = _physical_memory()
+    log.info("estimated peak memory %.3g GB and time %.3g s for %d frequencies on %d panels",
+             memory / 1e9, seconds, regular.size, mesh.nb_faces + n_extra)
+    if total is not None and memory > MEMORY_FRACTION_WARN * total:
+        problems.append(f"the solve needs about {memory / 1e9:.3g} GB of memory, more than half of this machine's "
+                        f"{total / 1e9:.3g} GB (use symmetry or fewer panels)")
+    if seconds > TIME_WARN_S:
+        problems.append(f"the sweep will take about {seconds / 3600:.2g} h ({regular.size} frequencies on "
+                        f"{mesh.nb_faces + n_extra} panels)")
+    return problems
+
+
+def preflight(mesh: Mesh, *, omega: Sequence[float], water_depth: float, n_extra: int = 0) -> list[str]:
+    """Run :func:`preflight_problems` and issue one grouped :class:`WavebodyWarning` if any."""
+    problems = preflight_problems(mesh, omega=omega, water_depth=water_depth, n_extra=n_extra)
+    if problems:
+        warnings.warn(f"mesh '{mesh.name}', before solving: " + "; ".join(problems), WavebodyWarning, stacklevel=3)
+    return problems

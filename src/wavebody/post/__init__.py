@@ -1,0 +1,1 @@
+"""Post-processing of the panel potentials: Kochin functions and far-field quantities."""

@@ -1,0 +1,134 @@
+"""Kochin functions and the far-field (energy-flux) damping.
+
+Time factor exp(-i omega t), n out of the body into the fluid. For a potential phi on the hull S,
+the Kochin function in the direction theta (rad, from +x towards +y) is
+
+    H(theta) = int_S [dphi/dn E - phi dE/dn] dS,
+    E(x; theta) = Z(z) exp(-i k (x cos theta + y sin theta)),
+
+with Z(z) = exp(k z) in deep water and cosh(k (z + h)) in depth h. Far from the body the
+potential is phi ~ c H(theta) Z(z) exp(i k R) / sqrt(R) (R the horizontal distance), with
+|c|^2 = k / (2 pi) in deep water and C0^2 / (2 pi k) in depth h, C0 = (k^2 - K^2) / (h (k^2 - K^2) + K),
+K = omega^2 / g. The energy flux through a distant cylinder then gives the radiation damping
+
+    B_ij = rho omega kappa Re int_0^2pi H_i(theta) conj(H_j(theta)) dtheta,
+
+kappa = k / (4 pi) in deep water and N0 C0^2 / (2 pi) in depth h, N0 = (sinh 2kh + 2kh) / (4k)
+(Newman 1977, Marine Hydrodynamics, sec. 6.18; both limits agree as h -> inf). Compared with the
+damping from the hull pressure, it is the energy-balance check of Garrison's Part I.
+
+Example
+-------
+>>> import numpy as np
+>>> from wavebody.post.kochin import far_field_damping
+>>> theta = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+>>> h = np.ones((1, 8), dtype=complex)           # an isotropic wave, one DOF
+>>> b = far_field_damping(h, theta, omega=1.0, k=1.0 / 9.81, water_depth=np.inf, rho=1025.0, g=9.81)
+>>> round(float(b[0, 0]), 3)  # rho omega k / (4 pi) * 2 pi
+52.243
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["kochin_functions", "far_field_damping", "kochin_angles", "newman_damping"]
+
+
+def kochin_angles(k: float, radius: float, *, minimum: int = 36) -> np.ndarray:
+    """A uniform grid of directions (rad) that resolves |H(theta)|^2 for a body of horizontal
+    radius ``radius`` (m) at wavenumber ``k`` (rad/m): the trapezoidal rule on it is exact for
+    the Fourier modes of H H* up to about 2 (k radius + 10)."""
+    n = max(minimum, 4 * int(np.ceil(k * radius)) + 40)
+    return np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+
+
+def _depth_factor(k: float, z: np.ndarray, water_depth: float) -> tuple[np.ndarray, np.ndarray]:
+    """Z(z) and Z'(z) / Z(z), scaled by 1 / cosh(k h) in finite depth to avoid overflow."""
+    if np.isfinite(water_depth):
+        h = float(water_depth)
+        zz = np.exp(k * z) * (1.0 + np.exp(-2.0 * k * (z + h))) / (1.0 + np.exp(-2.0 * k * h))
+        return zz, k * np.tanh(k * (z + h))
+    return np.exp(k * z), np.full_like(z, k)
+
+
+def kochin_functions(theta: np.ndarray, k: float, water_depth: float, qpoints: np.ndarray, qweights: np.ndarray,
+                     normals: np.ndarray, phi: np.ndarray, dphi_dn: np.ndarray) -> np.ndarray:
+    """Kochin functions H_m(theta) of panel-constant potentials.
+
+    Parameters
+    ----------
+    theta : (n_theta,) float
+        Directions (rad).
+    k : float
+        Wavenumber (rad/m).
+    water_depth : float
+        Depth h (m) or ``inf``.
+    qpoints, qweights : (n, q, 3), (n, q)
+        Quadrature points (m) and weights (m^2) of the hull panels.
+    normals : (n, 3)
+        Unit normals out of the body.
+    phi, dphi_dn : (n, m) complex
+        Potentials (m^2/s per unit motion or wave amplitude) and their normal derivatives on the
+        panels.
+
+    Returns
+    -------
+    (m, n_theta) complex
+        H (m^2 for a translation and m^3 for a rotation at unit velocity, m^2/s for the
+        diffraction potential of a unit wave). In finite depth H is divided by cosh(k h) (as
+        :func:`far_field_damping` expects).
+    """
+    pts = qpoints.reshape(-1, 3)
+    w = qweights.reshape(-1)
+    nq = qweights.shape[1]
+    z_fac, dz_log = _depth_factor(k, pts[:, 2], water_depth)
+    nrm = np.repeat(normals, nq, axis=0)
+    c, s = np.cos(theta), np.sin(theta)
+    phase = np.exp(-1j * k * (np.outer(pts[:, 0], c) + np.outer(pts[:, 1], s)))  # (nq_total, n_theta)
+    e = phase * (z_fac * w)[:, None]
+    # dE/dn = E (-i k (n_x cos + n_y sin) + n_z Z'/Z)
+    de = e * (-1j * k * (np.outer(nrm[:, 0], c) + np.outer(nrm[:, 1], s)) + (nrm[:, 2] * dz_log)[:, None])
+    phi_q = np.repeat(np.asarray(phi), nq, axis=0)
+    dn_q = np.repeat(np.asarray(dphi_dn), nq, axis=0)
+    return dn_q.T @ e - phi_q.T @ de
+
+
+def far_field_damping(kochin: np.ndarray, theta: np.ndarray, *, omega: float, k: float, water_depth: float,
+                      rho: float, g: float) -> np.ndarray:
+    """Radiation damping (m, m) from the Kochin functions of m radiation potentials (unit velocity).
+
+    ``kochin`` is (m, n_theta) on the uniform grid ``theta`` (as from :func:`kochin_functions`);
+    the result is symmetric, in kg/s, kg m/s or kg m^2/s.
+    """
+    big_k = omega * omega / g
+    dtheta = 2.0 * np.pi / len(theta)
+    integral = (kochin @ kochin.conj().T).real * dtheta
+    if np.isfinite(water_depth):
+        h = float(water_depth)
+        # C0 cosh^2(kh) and N0 / cosh^2(kh), since H was divided by cosh(kh)
+        t = np.tanh(k * h)
+        c0_cosh2 = k * k / (h * (k * k - big_k * big_k) + big_k)  # (k^2 - K^2) cosh^2 kh = k^2
+        n0_sech2 = (t + k * h * (1.0 - t * t)) / (2.0 * k)      # (sinh 2kh + 2kh) / (4k cosh^2 kh)
+        kappa = n0_sech2 * c0_cosh2 ** 2 / (2.0 * np.pi)
+    else:
+        kappa = k / (4.0 * np.pi)
+    return rho * omega * kappa * integral
+
+
+def newman_damping(excitation: np.ndarray, *, omega: float, k: float, water_depth: float, rho: float,
+                   g: float) -> np.ndarray:
+    """B_jj (n_dof,) from Newman's relation, B_jj = k / (8 pi rho g C_g) int_0^2pi |X_j(beta)|^2 dbeta.
+
+    ``excitation`` is (n_beta, n_dof) complex on a uniform grid of headings over [0, 2 pi), per
+    metre of wave amplitude; C_g = (omega / 2k)(1 + 2kh / sinh 2kh) is the group velocity.
+    """
+    x = np.asarray(excitation)
+    if np.isfinite(water_depth):
+        kh = k * float(water_depth)
+        ratio = 2.0 * kh / np.sinh(2.0 * kh) if kh < 350 else 0.0
+        cg = omega / (2.0 * k) * (1.0 + ratio)
+    else:
+        cg = omega / (2.0 * k)
+    integral = np.mean(np.abs(x) ** 2, axis=0) * 2.0 * np.pi
+    return k / (8.0 * np.pi * rho * g * cg) * integral
