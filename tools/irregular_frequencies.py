@@ -1,7 +1,7 @@
 """Figures of the irregular-frequency issue: Garrison's cylinder with and without the lid, and the
 hemisphere's residuals.
 
-    python tools/irregular_frequencies.py cylinder --panels 2400
+    python tools/irregular_frequencies.py cylinder --panels 2400 [--deep]
     python tools/irregular_frequencies.py hemisphere --panels 1936
 
 The cylinder (radius 1, draft 0.5, h = 10) is compared with the semi-analytical oracle of the
@@ -38,7 +38,7 @@ def _oracle():
     return module.radiation_coefficients
 
 
-def cylinder(panels: int, depth: float) -> None:
+def cylinder(panels: int, depth: float, deep: bool = False) -> None:
     coefficients = _oracle()
     mesh = vertical_cylinder(1.0, draft=0.5, panels=panels, clustering=True)
     omega = np.sqrt(np.asarray(NU_CYL) * G)
@@ -47,11 +47,12 @@ def cylinder(panels: int, depth: float) -> None:
                         for nu in np.linspace(0.1, 3.0, 12))
     for removal in (False, True):
         t0 = time.perf_counter()
-        res = solve(mesh, omega=omega, rho=RHO, g=G, water_depth=depth, dofs=("Surge", "Heave", "Pitch"),
+        res = solve(mesh, omega=omega, rho=RHO, g=G, water_depth=np.inf if deep else depth,
+                    dofs=("Surge", "Heave", "Pitch"),
                     irregular_frequency_removal=removal)
         elapsed = (time.perf_counter() - t0) / omega.size
         diag = diagnostics(res)
-        print(f"\ncylinder a=1 T=0.5 h={depth} N={mesh.nb_faces} lid={'on' if removal else 'off'}"
+        print(f"\ncylinder a=1 T=0.5 h={'inf (oracle at h=%g)' % depth if deep else depth} N={mesh.nb_faces} lid={'on' if removal else 'off'}"
               f" ({elapsed:.2f} s/frequency); relative error in %, flag")
         print("  nu   " + " ".join(f"{k:>7}" for k in KEYS) + "  flag lid")
         for i, nu in enumerate(NU_CYL):
@@ -93,9 +94,11 @@ def main() -> None:
     parser.add_argument("case", choices=("cylinder", "hemisphere"))
     parser.add_argument("--panels", type=int, default=2400)
     parser.add_argument("--depth", type=float, default=10.0)
+    parser.add_argument("--deep", action="store_true",
+                        help="solve in deep water (kh > 27 over the band: the same to 1e-10) against the oracle at --depth")
     args = parser.parse_args()
     if args.case == "cylinder":
-        cylinder(args.panels, args.depth)
+        cylinder(args.panels, args.depth, args.deep)
     else:
         hemisphere_residuals(args.panels)
 

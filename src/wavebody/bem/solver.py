@@ -99,29 +99,44 @@ class _Block:
                           s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab)
 
 
-def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.ndarray, label: str) -> np.ndarray:
-    """Hull potentials phi and lid sources mu from the extended integral equation.
+def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.ndarray, big_k: float,
+                         label: str) -> tuple[np.ndarray, np.ndarray]:
+    """Hull potentials phi and the lid's auxiliary potential psi from the extended integral equation.
 
-    For x_i on the hull S and x_m on L (z = 0 inside the waterline):
+    Lee, Newman & Zhu (1996), WAMIT's IRR = 1: the interior waterplane L (z = 0 inside the
+    waterline) carries an auxiliary dipole density psi. For x_i on the hull S and x_m on L:
 
-        (1/2) phi_i + sum_j D_ij phi_j + sum_l G_il mu_l = sum_j S_ij vn_j     (i on S)
-                      sum_j D_mj phi_j + sum_l G_ml mu_l = sum_j S_mj vn_j     (m on L)
+        (1/2) phi_i + sum_j D_ij phi_j + sum_l D_il psi_l = sum_j S_ij vn_j     (i on S)
+             -psi_m + sum_j D_mj phi_j + sum_l D_ml psi_l = sum_j S_mj vn_j     (m on L)
 
-    The second set is Green's identity at points outside the fluid, which the exact potential
-    satisfies with mu = 0; the source layer on L makes the system uniquely solvable at every
-    frequency (the interior problem becomes a Dirichlet problem on S and L, which has no
-    eigenvalues), so the irregular frequencies of the hull equation disappear.
+    On z = 0 the free-surface Green function satisfies dG/dzeta = K G (K = omega^2 / g), so the
+    dipole integrals over L are K times the source integrals, D_iL = K S_iL, and no dipole kernel
+    over L is needed. The exact potential satisfies the system with psi = 0 (the L rows are then
+    Green's identity at points outside the fluid); the -psi term makes the L rows of the second
+    kind and the whole system uniquely solvable at every frequency, so the irregular frequencies
+    of the hull equation disappear. Being of the second kind on L, it disturbs the hull solution
+    less than a source layer with a first-kind lid equation (about 0.3 % against 1 % in the
+    cylinder's surge added mass near nu = 4 on 1200 panels).
+
+    Returns
+    -------
+    phi : (n, m) complex
+        Hull potentials.
+    sigma : (n_lid, m) complex
+        The equivalent lid source strength K psi: the field of L is that of a source layer
+        -int_L G sigma, which the Kochin functions need.
     """
     s_sl, _ = lid_blocks["SL"]
     s_ls, x_ls = lid_blocks["LS"]
     s_ll, _ = lid_blocks["LL"]
-    n = s.shape[0]
-    top = np.concatenate([x, s_sl], axis=1)
+    n, m = s.shape[0], s_ll.shape[0]
+    top = np.concatenate([x, big_k * s_sl], axis=1)
     top[np.diag_indices(n)] += 0.5
-    matrix = np.concatenate([top, np.concatenate([x_ls, s_ll], axis=1)], axis=0)
+    bottom = np.concatenate([x_ls, big_k * s_ll - np.eye(m)], axis=1)
+    matrix = np.concatenate([top, bottom], axis=0)
     rhs = np.concatenate([s @ vn, s_ls @ vn], axis=0)
     solution = factor_and_solve(matrix, rhs, label=label)
-    return solution[:n], solution[n:]
+    return solution[:n], big_k * solution[n:]
 
 
 def _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn_area):
@@ -154,7 +169,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
           g: float = 9.81, water_depth: float = np.inf, rotation_center=(0.0, 0.0, 0.0),
           dofs: Sequence[str] = DOF_NAMES, formulation: str = "direct", irregular_frequency_removal: bool = True,
           lid: Mesh | None = None, progress: bool = False, diagnostics: bool = True,
-          check: bool = True) -> RawResults:
+          check: bool = True, kochin_theta: Sequence[float] | None = None) -> RawResults:
     """Added mass, damping and excitation of a rigid body for a sweep of frequencies.
 
     Parameters
@@ -192,6 +207,11 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     check : bool
         Run the pre-flight checks (:mod:`wavebody.checks.preflight`: panel size against the
         wavelength, depth, memory and time) and issue one grouped warning (the default).
+    kochin_theta : sequence of float, optional
+        Directions (rad) of the Kochin functions; by default the uniform grid of
+        :func:`wavebody.post.kochin.kochin_angles` that resolves the largest wavenumber of
+        ``omega``. Give the grid of a whole sweep when solving it in parts, so that the parts
+        concatenate (:mod:`wavebody.sweep`).
 
     Returns
     -------
@@ -272,7 +292,12 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     size = float(np.ptp(mesh.vertices, axis=0).max())
     radius = float(np.sqrt((mesh.vertices[:, 0] ** 2 + mesh.vertices[:, 1] ** 2).max()))
     k_max = float(wavenumber(np.sqrt(k_top * g), water_depth, g)) if k_top > 0 else 0.0
-    theta = kochin_angles(k_max, radius) if diagnostics else np.zeros(0)
+    if not diagnostics:
+        theta = np.zeros(0)
+    elif kochin_theta is None:
+        theta = kochin_angles(k_max, radius)
+    else:
+        theta = np.asarray(kochin_theta, dtype=float).ravel()
     nt = theta.size
     kochin_rad = np.full((nw, nd, nt), np.nan + 0j)
     kochin_dif = np.full((nw, nb, nt), np.nan + 0j)
@@ -315,7 +340,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         if lid_panels is not None and big_k >= k_lid and (near or _haskind_flag(loads, dofs, size)):
             # near an irregular frequency: solve again with the lid (extended integral equation)
             phi, mu = _potentials_with_lid(s, x, {key: b.matrices(kq, tab, ftab) for key, b in blocks.items()},
-                                           rhs, label)
+                                           rhs, big_k, label)
             loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
             lid_used[iw] = True
         added[iw], damping[iw], d_all, fk_all, h_all = loads
@@ -323,7 +348,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         if diagnostics:
             dn = np.concatenate([nrm, -dphi_dn[:nb].T], axis=1)
             h = kochin_functions(theta, k, water_depth, p.qpoints, p.qweights, p.normals, phi[:, :nd + nb], dn)
-            if mu is not None:  # the far field of the lid's source layer: phi = ... - int_L G mu
+            if mu is not None:  # the far field of the lid: phi = ... - int_L G mu, mu = K psi
                 h -= kochin_functions(theta, k, water_depth, lid_panels.qpoints, lid_panels.qweights,
                                       lid_panels.normals, np.zeros_like(mu[:, :nd + nb]), mu[:, :nd + nb])
             kochin_rad[iw], kochin_dif[iw] = h[:nd], h[nd:]
