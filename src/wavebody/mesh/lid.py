@@ -101,6 +101,11 @@ def _distance_to_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
 def lid_mesh(hull: Mesh, *, panel_size: float | None = None, margin: float | None = None) -> Mesh | None:
     """Lid panels on z = 0 inside the waterline(s) of ``hull``; None for a fully submerged body.
 
+    Every closed waterline gets its own lid (a catamaran or a semi-submersible has several);
+    non-convex waterlines are covered by the whole cells that lie inside them, convex ones by
+    cells clipped to them, and a waterline that runs the other way round from the outer one
+    (the inner edge of a moonpool) bounds a hole that is left open.
+
     Parameters
     ----------
     hull : Mesh
@@ -121,10 +126,14 @@ def lid_mesh(hull: Mesh, *, panel_size: float | None = None, margin: float | Non
         panel_size = 1.5 * float(np.mean(np.linalg.norm(seg[:, 1] - seg[:, 0], axis=1)))
     if margin is None:
         margin = panel_size
+    # A loop run the same way round as the largest one bounds a piece of waterplane; one run the
+    # other way round is a hole in it (a moonpool: real free surface, no lid). Holes are cut out.
+    areas = [_signed_area(poly) for poly in loops]
+    outer_sign = np.sign(areas[int(np.argmax(np.abs(areas)))])
+    solids = [poly if a > 0 else poly[::-1] for poly, a in zip(loops, areas) if np.sign(a) == outer_sign]
+    holes = [poly for poly, a in zip(loops, areas) if np.sign(a) != outer_sign]
     panels = []
-    for poly in loops:
-        if _signed_area(poly) < 0:
-            poly = poly[::-1]
+    for poly in solids:
         lo, hi = poly.min(axis=0), poly.max(axis=0)
         n = np.maximum(1, np.ceil((hi - lo) / panel_size).astype(int))
         xs = np.linspace(lo[0], hi[0], n[0] + 1)
@@ -140,7 +149,10 @@ def lid_mesh(hull: Mesh, *, panel_size: float | None = None, margin: float | Non
                     piece = cell if np.all(_inside(cell, poly)) else np.zeros((0, 2))
                 if len(piece) < 3 or abs(_signed_area(piece)) < 1e-3 * cell_area:
                     continue
-                if margin > 0 and _distance_to_polygon(piece.mean(axis=0)[None, :], poly)[0] < margin:
+                if any(np.any(_inside(piece, hole)) or np.any(_inside(hole, piece)) for hole in holes):
+                    continue  # the cell reaches into a hole: left out
+                if margin > 0 and min(_distance_to_polygon(piece.mean(axis=0)[None, :], q)[0]
+                                      for q in [poly, *holes]) < margin:
                     continue
                 # fan into quads and triangles (all convex pieces)
                 k = 1

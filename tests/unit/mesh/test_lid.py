@@ -1,0 +1,63 @@
+"""Automatic lids on the interior waterplane: several waterlines, holes, coverage."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wavebody.mesh.lid import lid_mesh, waterline_loops
+from wavebody.mesh.shapes import box, sphere, vertical_cylinder
+
+
+def _waterplane_area(hull) -> float:
+    return float(-np.sum(hull.normals[:, 2] * hull.areas))
+
+
+def _all_on_the_surface_and_up(lid):
+    assert np.allclose(lid.vertices[:, 2], 0.0)
+    assert np.all(lid.areas > 0)
+
+
+@pytest.mark.parametrize("hull", [vertical_cylinder(1.0, draft=0.5, panels=600), box((2.0, 1.0, 0.5), panels=600),
+                                  sphere(1.0, center=(0.0, 0.0, 0.0), panels=600)], ids=["cylinder", "box", "sphere"])
+def test_without_margin_the_lid_covers_the_waterplane(hull):
+    lid = lid_mesh(hull, margin=0.0)
+    _all_on_the_surface_and_up(lid)
+    # convex waterlines: cells clipped to the waterline polygon (pieces under 1e-3 of a cell,
+    # which would be slivers, are dropped)
+    assert lid.areas.sum() == pytest.approx(_waterplane_area(hull), rel=1e-4)
+
+
+def test_a_catamaran_gets_a_lid_in_each_hull():
+    one = vertical_cylinder(1.0, draft=0.5, panels=400)
+    cat = one.translated((-2.0, 0.0, 0.0)).joined(one.translated((2.0, 0.0, 0.0)))
+    assert len(waterline_loops(cat)) == 2
+    lid = lid_mesh(cat, margin=0.0)
+    _all_on_the_surface_and_up(lid)
+    assert lid.areas.sum() == pytest.approx(_waterplane_area(cat), rel=1e-4)
+    left = lid.centers[:, 0] < 0
+    assert np.all(np.hypot(lid.centers[:, 0] + 2.0 * np.where(left, 1, -1), lid.centers[:, 1]) < 1.0)
+    assert lid.areas[left].sum() == pytest.approx(lid.areas[~left].sum(), rel=1e-9)
+
+
+def test_a_moonpool_stays_open():
+    outer = vertical_cylinder(1.0, draft=0.5, panels=600, bottom=False)
+    inner = vertical_cylinder(0.4, draft=0.5, panels=200, bottom=False).flipped()
+    ring = outer.joined(inner)
+    lid = lid_mesh(ring, margin=0.0)
+    _all_on_the_surface_and_up(lid)
+    r = np.hypot(lid.vertices[:, 0], lid.vertices[:, 1])
+    assert r.min() >= 0.4 - 1e-9  # nothing over the moonpool's free surface
+    annulus = np.pi * (1.0 - 0.4 ** 2)
+    assert 0.8 * annulus < lid.areas.sum() <= annulus * (1 + 1e-9)
+
+
+def test_the_default_margin_keeps_the_lid_clear_of_the_waterline():
+    hull = vertical_cylinder(1.0, draft=0.5, panels=600)
+    lid = lid_mesh(hull)
+    r = np.hypot(lid.centers[:, 0], lid.centers[:, 1])
+    assert r.max() < 1.0 - 0.5 * np.sqrt(lid.areas.max())
+
+
+def test_a_submerged_body_has_no_lid():
+    assert lid_mesh(sphere(0.5, center=(0.0, 0.0, -1.0), panels=200)) is None
