@@ -177,3 +177,16 @@ def test_the_command_line_prints_the_flagged_frequencies(tmp_path, capsys):
     assert "frequencies flagged by the validity checks" in out, out
     assert flagged and "near an irregular frequency (removal off)" in flagged[0], out
     assert "estimated irregular frequencies of the hull" in out
+
+
+@pytest.mark.slow
+def test_hemisphere_residuals_below_half_a_percent_past_the_first_band_on_a_finer_mesh():
+    """Between the bands the residuals of the 1936-panel mesh (0.5-0.9 %) are discretisation: on
+    4096 panels they are below 0.4 % at nu = 3.0 and 3.6 (make validate)."""
+    mesh = sphere(1.0, center=(0.0, 0.0, 0.0), panels=4000)
+    nu = np.array([3.0, 3.6])
+    res = solve(mesh, omega=np.sqrt(nu * G), rho=RHO, g=G, dofs=("Surge", "Heave"), check=False)
+    diag = diagnostics(res)
+    assert not diag["validity_flag"].any()
+    for name in ("haskind_residual", "energy_balance_residual", "newman_residual", "reciprocity_residual"):
+        assert np.nanmax(diag[name]) < 5e-3, (name, np.round(100 * diag[name], 3))
