@@ -31,7 +31,7 @@ def test_each_flagged_frequency_gets_one_span_with_one_legend_entry():
     x = np.array([1.0, 2.0, 3.0, 4.0, 6.0])
     shade_flagged(ax, x, np.array([False, True, False, False, True]))
     assert _spans(ax) == [(1.5, 2.5), (5.0, 6.0)]
-    labels = [h.get_label() for h in ax.patches if not h.get_label().startswith("_")]
+    labels = [h.get_label() for h in ax.patches if h.get_label() and not h.get_label().startswith("_")]
     assert labels == ["flagged by the validity checks"]
     plt.close(fig)
 
