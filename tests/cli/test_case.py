@@ -129,7 +129,8 @@ BAD_CASES = [
     (BASE + '[solver]\nsymmetry = ["xy"]\n',
      '[solver] symmetry = ["xy"]: must be "auto", "none", or a list of mirror planes among "xz", "yz"'),
     (BASE + "[solver]\nsymetry = \"auto\"\n",
-     "[solver] unknown key 'symetry' (allowed: formulation, irregular_frequency_removal, symmetry); "
+     "[solver] unknown key 'symetry' (allowed: formulation, irregular_frequency_removal, symmetry, scheduler, "
+     "processes); "
      "did you mean 'symmetry'?"),
     (BASE + '[output]\nformats = ["hdf5"]\n',
      '[output] formats = ["hdf5"]: unknown format "hdf5" (allowed: netcdf, wamit, csv)'),

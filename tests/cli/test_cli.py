@@ -31,7 +31,7 @@ directions = [0.0]
 """
 
 
-def fake_solve(mesh, case, *, quiet):
+def fake_solve(mesh, case, *, quiet, **sweep):
     """Synthetic stand-in for the solver: right shapes and limits, made-up numbers."""
     omega = np.asarray(case.waves.omega, dtype=float)
     n_o, n_b, n_d = omega.size, len(case.waves.directions), len(case.body.dofs)
@@ -118,7 +118,7 @@ def test_unknown_key_message(tmp_path, monkeypatch, capsys):
 
 
 def test_solver_error_exits_2(tmp_path, monkeypatch, capsys):
-    def failing(mesh, case, *, quiet):
+    def failing(mesh, case, *, quiet, **sweep):
         raise SolverError("finite water depth is not implemented yet")
 
     monkeypatch.setattr(run_module, "_solve", failing)
@@ -128,7 +128,7 @@ def test_solver_error_exits_2(tmp_path, monkeypatch, capsys):
 
 
 def test_keyboard_interrupt_exits_130(tmp_path, monkeypatch, capsys):
-    def interrupted(mesh, case, *, quiet):
+    def interrupted(mesh, case, *, quiet, **sweep):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(run_module, "_solve", interrupted)

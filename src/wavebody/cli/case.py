@@ -159,11 +159,19 @@ class SolverOptions:
         Whether to remove the irregular frequencies (lid method).
     symmetry : "auto", "none" or tuple of {"xz", "yz"}
         Mirror planes to exploit ("auto": detect them).
+    scheduler : str or None
+        Address of a dask.distributed scheduler (e.g. ``"tcp://10.0.0.5:8786"``) to solve the
+        frequencies on; None: on this machine.
+    processes : int or None
+        Without a scheduler: the number of local processes sharing the sweep (their numba and
+        BLAS threads share the cores); None or 1: this process only.
     """
 
     formulation: str = "direct"
     irregular_frequency_removal: bool = True
     symmetry: str | tuple[str, ...] = "auto"
+    scheduler: str | None = None
+    processes: int | None = None
 
 
 @dataclass(frozen=True)
@@ -211,7 +219,7 @@ _SECTIONS: dict[str, tuple[str, ...]] = {
     "body": ("mesh", "mass", "center_of_mass", "rotation_center", "inertia", "radii_of_gyration", "dofs",
              "free_floating", "external_mass", "external_damping", "external_stiffness"),
     "waves": ("omega", "period", "nu", "directions", "length_scale"),
-    "solver": ("formulation", "irregular_frequency_removal", "symmetry"),
+    "solver": ("formulation", "irregular_frequency_removal", "symmetry", "scheduler", "processes"),
     "output": ("directory", "formats", "plots"),
 }
 _REQUIRED_SECTIONS = ("body", "waves")
@@ -226,6 +234,11 @@ _FORMULATIONS = ("direct", "source")
 _FORMATS = ("netcdf", "wamit", "csv")
 _PLANES = ("xz", "yz")
 _RANGE_KEYS = ("start", "stop", "num")
+#: Upper bounds of counts in a case file (beyond them the run could never fit in memory).
+MAX_FREQUENCIES = 100_000
+MAX_PANELS = 1_000_000
+#: Wave directions are given in degrees within [-MAX_DEGREES, MAX_DEGREES].
+MAX_DEGREES = 360.0
 
 
 # ---------------------------------------------------------------------------------------- helpers
@@ -385,6 +398,9 @@ def _shape(ctx: _Ctx, table: Mapping[str, Any], env: Environment) -> ShapeSpec:
             params[key] = _vector3(ctx, where, value)
         elif key == "panels":
             params[key] = _int_positive(ctx, where, value)
+            if params[key] > MAX_PANELS:
+                raise ctx.bad(where, value, f"must be at most {MAX_PANELS} (a dense panel method on more would not fit "
+                              f"in memory)")
         elif key in ("clustering", "bottom"):
             params[key] = _bool(ctx, where, value)
     center = params.get("center", (0.0, 0.0, 0.0))
@@ -417,11 +433,18 @@ def _mesh(ctx: _Ctx, value: Any, base_dir: Path, env: Environment) -> Path | Sha
     if isinstance(value, str):
         if not value:
             raise ctx.bad("mesh", value, "must name a mesh file")
+        if "\x00" in value:
+            raise ctx.bad("mesh", value, "a file name cannot contain the NUL character \\u0000")
         path = Path(value)
         if not path.is_absolute():
             path = base_dir / path
-        if not path.is_file():
-            raise ctx.bad("mesh", value, f"file not found (looked for {path})")
+        try:
+            found = path.is_file()
+        except OSError as exc:  # a name too long for the file system...
+            raise ctx.bad("mesh", value, f"not a usable file name ({exc.strerror or exc})") from None
+        if not found:
+            what = "is a directory, not a mesh file" if path.is_dir() else "file not found"
+            raise ctx.bad("mesh", value, f"{what} (looked for {path})")
         return path
     if isinstance(value, Mapping):
         return _shape(ctx, value, env)
@@ -521,6 +544,8 @@ def _values(ctx: _Ctx, key: str, value: Any, unit: str) -> list[float]:
         start = _finite(ctx, f"{key}.start", value["start"])
         stop = _finite(ctx, f"{key}.stop", value["stop"])
         num = _int_positive(ctx, f"{key}.num", value["num"])
+        if num > MAX_FREQUENCIES:
+            raise ctx.bad(f"{key}.num", value["num"], f"must be at most {MAX_FREQUENCIES} (frequencies in one sweep)")
         if start < 0.0:
             raise ctx.bad(f"{key}.start", value["start"], f"must be >= 0 ({unit})")
         if stop < 0.0:
@@ -574,8 +599,15 @@ def _waves(source: str, table: Mapping[str, Any], env: Environment) -> Waves:
         for v in items:
             if not _is_number(v) or not math.isfinite(float(v)):
                 raise ctx.bad("directions", value, f"must be a list of finite numbers (degrees); got {_fmt(v)}")
+            if abs(float(v)) > MAX_DEGREES:
+                raise ctx.bad("directions", value, f"directions are in degrees, between {-MAX_DEGREES:g} and "
+                              f"{MAX_DEGREES:g}; got {_fmt(v)}")
             degrees.append(float(v))
         _distinct(ctx, "directions", value, degrees, "degrees")
+        for i, a in enumerate(degrees):
+            for b in degrees[:i]:
+                if (a - b) % 360.0 == 0.0:
+                    raise ctx.bad("directions", value, f"{b:g} and {a:g} degrees are the same direction")
         directions = tuple(float(v) for v in np.deg2rad(degrees))
     else:
         directions = (0.0,)
@@ -606,7 +638,18 @@ def _solver(source: str, table: Mapping[str, Any]) -> SolverOptions:
             symmetry = tuple(p for p in _PLANES if p in value) if value else "none"
         else:
             raise ctx.bad("symmetry", value, message)
-    return SolverOptions(formulation=formulation, irregular_frequency_removal=ifr, symmetry=symmetry)
+    scheduler = None
+    if "scheduler" in table:
+        value = table["scheduler"]
+        if not isinstance(value, str) or not value.strip():
+            raise ctx.bad("scheduler", value, 'must be the address of a dask scheduler, e.g. "tcp://10.0.0.5:8786"')
+        scheduler = value.strip()
+    processes = _int_positive(ctx, "processes", table["processes"]) if "processes" in table else None
+    if scheduler is not None and processes is not None:
+        raise CaseError(f"{source}: [solver] give either 'scheduler' (a dask cluster) or 'processes' (local "
+                        f"processes), not both")
+    return SolverOptions(formulation=formulation, irregular_frequency_removal=ifr, symmetry=symmetry,
+                         scheduler=scheduler, processes=processes)
 
 
 def _output(source: str, table: Mapping[str, Any], base_dir: Path) -> Output:
@@ -618,6 +661,8 @@ def _output(source: str, table: Mapping[str, Any], base_dir: Path) -> Output:
         value = table["directory"]
         if not isinstance(value, str) or not value:
             raise ctx.bad("directory", value, "must be a directory name")
+        if "\x00" in value:
+            raise ctx.bad("directory", value, "a directory name cannot contain the NUL character \\u0000")
         directory = Path(value) if Path(value).is_absolute() else base_dir / value
     formats = out.formats
     if "formats" in table:
@@ -657,6 +702,8 @@ def parse_case(data: Mapping[str, Any], *, source: str = "<case>", base_dir: str
     """
     base = Path(base_dir)
     sections = ", ".join(f"[{s}]" for s in _SECTIONS)
+    if not isinstance(data, Mapping):
+        raise CaseError(f"{source}: a case must be a table of sections ({sections}), got {_fmt(data)}")
     for name, value in data.items():
         if not isinstance(value, Mapping):
             raise CaseError(f"{source}: unknown top-level key '{name}' = {_fmt(value)} (keys belong in one of the "

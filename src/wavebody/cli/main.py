@@ -1,8 +1,9 @@
-"""The ``wavebody`` command: ``wavebody run CASE.toml [-o DIR] [-q]``, ``wavebody demo [-o DIR]``,
-``wavebody mesh info|check|convert|plot ...`` (see :mod:`wavebody.cli.mesh_command`).
+"""The ``wavebody`` command: ``wavebody run CASE.toml [-o DIR] [-q] [--resume] [--scheduler ADDRESS]``,
+``wavebody demo [-o DIR]``, ``wavebody mesh info|check|convert|plot ...`` (see
+:mod:`wavebody.cli.mesh_command`).
 
 Bad input (any :class:`~wavebody.errors.WavebodyError`) gives a one-line message on stderr and
-exit code 2; Ctrl-C gives exit code 130.
+exit code 2; Ctrl-C gives exit code 130 (the frequencies solved so far are kept for ``--resume``).
 
 Example
 -------
@@ -39,20 +40,32 @@ def _parser() -> argparse.ArgumentParser:
     sub.required = True
 
     run = sub.add_parser("run", help="solve the case described by a TOML file",
-                         description="Solve the case described by a TOML case file and write DIR/results.nc.")
+                         description="Solve the case described by a TOML case file and write DIR/results.nc "
+                                     "(and, as [output] asks, CSV tables, WAMIT files and plots in DIR/plots). "
+                                     "Each solved frequency is kept in DIR/results.partial until the end, so an "
+                                     "interrupted run continues with --resume.")
     run.add_argument("case", metavar="CASE.toml", help="the case file")
     run.add_argument("-o", "--output", metavar="DIR", default=None,
                      help="output directory (overrides [output] directory of the case file)")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no summary")
     run.add_argument("-v", "--verbose", action="store_true", help="also print progress messages")
+    run.add_argument("--resume", action="store_true",
+                     help="continue an interrupted run of the same case: solve only the frequencies missing "
+                          "from DIR/results.partial")
+    run.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                     help="solve the frequencies on the dask.distributed cluster of this scheduler, e.g. "
+                          "tcp://10.0.0.5:8786 (overrides [solver] scheduler; needs wavebody[distributed])")
 
     demo = sub.add_parser("demo", help="solve the floating hemisphere of Garrison's paper",
-                          description="Solve a floating hemisphere (radius 1 m, deep water, about 1000 panels, "
-                                      "15 frequencies nu = 0.1 to 3) and write DIR/results.nc.")
+                          description="Solve Garrison's floating sphere (radius 1 m, about 1000 panels, 20 "
+                                      "frequencies nu = 0.1 to 2) at h/a = 10 and 1.5 and write DIR/results.nc, "
+                                      "DIR/results_h1.5.nc, CSV tables, plots and the figures "
+                                      "fig2_heave.png, fig3_surge.png.")
     demo.add_argument("-o", "--output", metavar="DIR", default="demo_results",
                       help="output directory (default: demo_results)")
     demo.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no summary")
     demo.add_argument("-v", "--verbose", action="store_true", help="also print progress messages")
+    demo.add_argument("--resume", action="store_true", help="continue an interrupted demo")
 
     add_mesh_parser(sub)
     return parser
@@ -71,9 +84,9 @@ def _dispatch(args: argparse.Namespace) -> int:
         from wavebody.cli.case import load_case
 
         case = load_case(args.case)
-        run_case(case, args.output, quiet=args.quiet)
+        run_case(case, args.output, quiet=args.quiet, resume=args.resume, scheduler=args.scheduler)
     else:
-        run_demo(args.output, quiet=args.quiet)
+        run_demo(args.output, quiet=args.quiet, resume=args.resume)
     return EXIT_OK
 
 
@@ -112,8 +125,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except WavebodyError as exc:
         print(f"wavebody: error: {exc}", file=sys.stderr)
         return EXIT_ERROR
-    except KeyboardInterrupt:
-        print("wavebody: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        detail = f": {exc}" if str(exc) else ""
+        print(f"wavebody: interrupted{detail}", file=sys.stderr)
         return EXIT_INTERRUPTED
     finally:
         package_logger.removeHandler(handler)

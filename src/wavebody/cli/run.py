@@ -1,22 +1,29 @@
-"""Run a case: build the mesh, solve the sweep, build the dataset, write ``results.nc``.
+"""Run a case: build the mesh, solve the sweep, build the dataset, write the results.
+
+The sweep runs through :func:`wavebody.sweep.runner.run_sweep` (in this process, on local
+processes or on a dask cluster), keeping each solved frequency in ``<output>/results.partial``
+so that an interrupted run resumes. Then ``results.nc`` and, as ``[output]`` asks, the
+dimensionless CSV table, the WAMIT files (``results.1`` ... ``results.hst``) and the PNG plots in
+``<output>/plots``; the ``.partial`` folder is removed once the results files are written.
 
 Example
 -------
 >>> from wavebody.cli.run import demo_case
 >>> case = demo_case()
->>> len(case.waves.omega), case.body.mesh.shape
-(15, 'sphere')
+>>> len(case.waves.omega), case.body.mesh.shape, case.output.plots
+(20, 'sphere', True)
 """
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import logging
-import math
 import os
 import time
 import warnings
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,17 +31,29 @@ from wavebody.cli.case import BodySpec, Case, Environment, Output, ShapeSpec, So
 from wavebody.errors import WavebodyError, WavebodyWarning
 from wavebody.mesh.mesh import Mesh
 
+if TYPE_CHECKING:
+    from wavebody.sweep.store import FrequencyStore
+
 logger = logging.getLogger(__name__)
 
 RESULTS_FILE = "results.nc"
+#: Folder (next to the results, ``<stem>.partial``) where each solved frequency is kept until the end.
+PARTIAL_SUFFIX = ".partial"
+#: Subfolder of the output directory for the PNG plots.
+PLOTS_DIR = "plots"
+#: A coefficient or response is plotted when it reaches this fraction of the largest of its kind.
+PLOT_RELATIVE_FLOOR = 1e-3
 
 
-def run_demo(output_dir: str | os.PathLike[str] = "demo_results", *, quiet: bool = False) -> Path:
+def run_demo(output_dir: str | os.PathLike[str] = "demo_results", *, quiet: bool = False,
+             resume: bool = False) -> Path:
     """Garrison Part II, Figs. 2-3: the floating sphere at h/a = 10 and 1.5.
 
     Writes ``results.nc`` (h/a = 10), ``results_h1.5.nc`` (h/a = 1.5), their dimensionless CSV
-    tables and the PNG plots ``fig2_heave.png`` and ``fig3_surge.png`` (amplitude and phase
-    against nu) into ``output_dir``; returns the directory.
+    tables, the plots of each run in ``plots/`` (those of h/a = 1.5 prefixed ``results_h1.5_``)
+    and the PNG figures ``fig2_heave.png`` and ``fig3_surge.png`` (amplitude and phase against nu,
+    both depths) into ``output_dir``; returns the directory. ``resume`` continues interrupted
+    runs (see :func:`run_case`).
     """
     from wavebody.io.netcdf import read_results
 
@@ -42,20 +61,22 @@ def run_demo(output_dir: str | os.PathLike[str] = "demo_results", *, quiet: bool
     runs = {}
     for depth, name in ((10.0, "results.nc"), (1.5, "results_h1.5.nc")):
         case = demo_case(directory, depth=depth)
-        path = run_case(case, directory, quiet=quiet, results_name=name)
+        path = run_case(case, directory, quiet=quiet, results_name=name, resume=resume)
         runs[f"h/a = {depth:g}"] = read_results(path)
     try:
-        from wavebody.plots.rao import plot_rao_vs_nu
-    except ImportError:  # pragma: no cover - matplotlib missing
+        import matplotlib  # noqa: F401
+    except ImportError:
         if not quiet:
-            print("matplotlib is not installed: no plots (pip install 'wavebody[plots]')")
+            print("Figures not drawn: matplotlib is not installed (pip install 'wavebody[plots]').")
         return directory
-    plot_rao_vs_nu(runs, "Heave", directory / "fig2_heave.png",
-                   title="Floating sphere, heave (Garrison Part II, Fig. 2)")
-    plot_rao_vs_nu(runs, "Surge", directory / "fig3_surge.png",
-                   title="Floating sphere, surge (Garrison Part II, Fig. 3)")
+    from wavebody.plots.rao import plot_rao_vs_nu
+
+    figures = [_png(directory / "fig2_heave.png", lambda p: plot_rao_vs_nu(
+                   runs, "Heave", p, title="Floating sphere, heave (Garrison Part II, Fig. 2)")),
+               _png(directory / "fig3_surge.png", lambda p: plot_rao_vs_nu(
+                   runs, "Surge", p, title="Floating sphere, surge (Garrison Part II, Fig. 3)"))]
     if not quiet:
-        print(f"Plots written to {directory / 'fig2_heave.png'} and {directory / 'fig3_surge.png'}")
+        print(f"Figures of Garrison's Part II written to {figures[0]} and {figures[1]}")
     return directory
 
 
@@ -83,7 +104,7 @@ def demo_case(output_dir: str | os.PathLike[str] = "demo_results", *, depth: flo
                     mass="displaced", center_of_mass=(0.0, 0.0, 0.0),
                     radii_of_gyration=(0.632, 0.632, 0.632))  # sqrt(2/5) a: a solid sphere's
     return Case(environment=env, body=body, waves=Waves(omega=omega, directions=(0.0,), length_scale=1.0),
-                solver=SolverOptions(), output=Output(directory=Path(output_dir), formats=("netcdf", "csv")))
+                solver=SolverOptions(), output=Output(directory=Path(output_dir), formats=("netcdf", "csv"), plots=True))
 
 
 def build_mesh(body: BodySpec, environment=None) -> Mesh:
@@ -136,7 +157,9 @@ def _size(mesh: Mesh) -> float:
     return float(np.ptp(mesh.vertices, axis=0).max())
 
 
-def _solve(mesh: Mesh, case: Case, *, quiet: bool):
+def _solve_kwargs(case: Case, *, log_ignored: bool = True) -> dict:
+    """The keyword arguments of :func:`wavebody.bem.solver.solve` for the whole sweep of ``case``
+    (options that this version of the solver does not have are left out, and logged)."""
     from wavebody.bem.solver import solve
 
     kwargs = dict(
@@ -148,7 +171,6 @@ def _solve(mesh: Mesh, case: Case, *, quiet: bool):
         rotation_center=tuple(case.body.effective_rotation_center),
         dofs=case.body.dofs,
         formulation=case.solver.formulation,
-        progress=not quiet,
     )
     accepted = inspect.signature(solve).parameters
     optional = {"irregular_frequency_removal": case.solver.irregular_frequency_removal,
@@ -156,14 +178,47 @@ def _solve(mesh: Mesh, case: Case, *, quiet: bool):
     for name, value in optional.items():
         if name in accepted:
             kwargs[name] = value
-        else:
+        elif log_ignored:
             logger.info("this version of the solver has no option '%s'; [solver] %s is ignored", name, name)
-    return solve(mesh, **kwargs)
+    return kwargs
+
+
+def _solve(mesh: Mesh, case: Case, *, quiet: bool, store: FrequencyStore | None = None):
+    """The sweep of ``case``: in this process, on ``[solver] processes`` local processes or on the
+    dask cluster at ``[solver] scheduler``; each frequency kept in ``store`` once solved."""
+    from wavebody.sweep.runner import run_sweep
+
+    return run_sweep(mesh, _solve_kwargs(case), store=store, scheduler=case.solver.scheduler,
+                     processes=case.solver.processes, progress=not quiet)
+
+
+def _prepare_store(store: FrequencyStore, resume: bool) -> tuple[int, str | None]:
+    """Check the store of an earlier run against ``resume``: the number of frequencies it holds
+    for this sweep, and a line for the summary."""
+    if not store.exists():
+        if resume:
+            return 0, f"Nothing to resume in {store.directory}: all frequencies were solved."
+        return 0, None
+    changed = store.differences()
+    kept = len(store.completed())
+    if resume:
+        store.check()
+        return kept, None
+    if changed:
+        raise WavebodyError(f"{store.directory} holds an unfinished run of a different case (changed: "
+                            f"{', '.join(changed)}); delete that folder to start the sweep again")
+    raise WavebodyError(f"{store.directory} holds {kept} solved frequenc{'y' if kept == 1 else 'ies'} of an "
+                        f"unfinished run of this case: continue it with --resume, or delete that folder to start "
+                        f"again")
 
 
 def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, quiet: bool = False,
-             results_name: str = RESULTS_FILE) -> Path:
-    """Solve a case and write its results dataset.
+             results_name: str = RESULTS_FILE, resume: bool = False, scheduler: str | None = None) -> Path:
+    """Solve a case and write its results: netCDF, and as the case asks CSV, WAMIT files and plots.
+
+    Each frequency's results are kept in ``<output>/<stem>.partial/`` as soon as they are solved
+    (``<stem>`` the stem of ``results_name``); that folder is removed once the results files are
+    written.
 
     Parameters
     ----------
@@ -173,6 +228,13 @@ def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, qu
         Output directory (created if needed); overrides ``case.output.directory``.
     quiet : bool
         No progress bar and no closing summary on stdout.
+    results_name : str
+        File name of the netCDF results; the other files share its stem.
+    resume : bool
+        Continue an interrupted run: solve only the frequencies missing from the ``.partial``
+        folder (which must have been written for this very case).
+    scheduler : str, optional
+        Address of a dask.distributed scheduler; overrides ``[solver] scheduler``.
 
     Returns
     -------
@@ -182,16 +244,34 @@ def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, qu
     Raises
     ------
     WavebodyError
-        On a bad mesh, a failed solve, or when the output cannot be written.
+        On a bad mesh, a failed solve, a ``.partial`` folder that does not fit (``resume``
+        with a changed case, or an unfinished run without ``resume``), or when the output cannot
+        be written.
+    KeyboardInterrupt
+        When interrupted; its message says how many frequencies are kept for ``resume``.
     """
     from wavebody.dataset.builder import build_dataset
     from wavebody.io.netcdf import write_results
+    from wavebody.sweep.store import FrequencyStore, sweep_fingerprint
 
     start = time.perf_counter()
     directory = Path(output_dir) if output_dir is not None else case.output.directory
+    if scheduler:
+        case = dataclasses.replace(case, solver=dataclasses.replace(case.solver, scheduler=scheduler, processes=None))
+    stem = Path(results_name).stem
     mesh = build_mesh(case.body, case.environment)
     logger.info("mesh: %d panels below the free surface", mesh.nb_faces)
-    raw = _solve(mesh, case, quiet=quiet)
+    store = FrequencyStore(directory / f"{stem}{PARTIAL_SUFFIX}", sweep_fingerprint(mesh, _solve_kwargs(case, log_ignored=False)))
+    resumed, store_note = _prepare_store(store, resume)
+    try:
+        raw = _solve(mesh, case, quiet=quiet, store=store)
+    except KeyboardInterrupt:
+        kept = len(store.completed())
+        if kept:
+            n = len(case.waves.omega)
+            raise KeyboardInterrupt(f"{kept} of {n} frequencies are kept in {store.directory}; continue with "
+                                    f"--resume") from None
+        raise
     statics, rao, motion_note = _motion(mesh, case, raw)
     ds = build_dataset(raw, length_scale=case.waves.length_scale, statics=statics, rao=rao)
     try:
@@ -199,20 +279,147 @@ def run_case(case: Case, output_dir: str | os.PathLike[str] | None = None, *, qu
     except OSError as exc:
         raise WavebodyError(f"cannot create the output directory {directory}: {exc.strerror or exc}") from None
     path = write_results(directory / results_name, ds)
+    written = [path]
+    notes: list[str] = []
     if "csv" in case.output.formats:
         from wavebody.io.csv_tables import write_dimensionless_csv
 
-        write_dimensionless_csv(directory / (Path(results_name).stem + "_dimensionless.csv"), ds)
+        written.append(write_dimensionless_csv(directory / f"{stem}_dimensionless.csv", ds))
+    if "wamit" in case.output.formats:
+        files, wamit_notes = _write_wamit(ds, directory / stem, case, motion_note)
+        written += files
+        notes += wamit_notes
+    store.remove()
+    if case.output.plots:
+        files, plot_note = _write_plots(ds, mesh, directory / PLOTS_DIR, "" if stem == "results" else f"{stem}_")
+        written += files
+        if plot_note:
+            notes.append(plot_note)
     elapsed = time.perf_counter() - start
     if not quiet:
-        print(_summary(case, ds.sizes, int(raw.nb_panels), path, elapsed))
         from wavebody.dataset.report import validity_report
 
+        lines = [_summary(case, ds.sizes, int(raw.nb_panels), elapsed)]
+        if resumed:
+            lines.append(f"  ({resumed} of them kept from the interrupted run, solved before this one)")
+        if store_note:
+            lines.append(store_note)
         report = validity_report(ds)
-        print("\n".join(report) if report else "No frequency flagged by the validity checks.")
+        lines += report if report else ["No frequency flagged by the validity checks."]
         if motion_note:
-            print(motion_note)
+            lines.append(motion_note)
+        lines.append(f"Files written ({len(written)}):")
+        lines += [f"  {p}" for p in written]
+        lines += notes
+        print("\n".join(lines))
     return path
+
+
+def _write_wamit(ds, stem: Path, case: Case, motion_note: str | None) -> tuple[list[Path], list[str]]:
+    """WAMIT .1 .2 .3 .3fk .3sc .4 .hst files (those the dataset allows), with notes on the missing."""
+    from wavebody.io.wamit import WAMIT_FILES, write_wamit
+
+    files = write_wamit(ds, stem, length_scale=case.waves.length_scale)
+    written = {p.name[len(stem.name) + 1:] for p in files}
+    notes = []
+    if "4" not in written:
+        why = "no RAOs, see above" if motion_note else "the results have no RAOs"
+        notes.append(f"Not written: {stem.name}.4 ({why}).")
+    if "hst" not in written:
+        notes.append(f"Not written: {stem.name}.hst (the results have no hydrostatic stiffness).")
+    others = [k for k in WAMIT_FILES if k not in written and k not in ("4", "hst")]
+    if others:
+        names = ", ".join(f"{stem.name}.{k}" for k in others)
+        notes.append(f"Not written: {names} (not in the results).")
+    return files, notes
+
+
+def _write_plots(ds, mesh: Mesh, folder: Path, prefix: str) -> tuple[list[Path], str | None]:
+    """PNG plots of a run: the mesh, the added mass and damping, the RAOs; with a note when
+    matplotlib is missing."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        return [], "Plots not drawn: matplotlib is not installed (pip install 'wavebody[plots]')."
+    from wavebody.plots.mesh import plot_mesh
+    from wavebody.plots.rao import plot_coefficients_vs_nu, plot_rao_vs_nu
+
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise WavebodyError(f"cannot create the plots folder {folder}: {exc.strerror or exc}") from None
+    written = [_png(folder / f"{prefix}mesh.png", lambda p: plot_mesh(
+        mesh, p, normals=True, title=f"{mesh.name}: {mesh.nb_faces} panels below the free surface"))]
+    regular = np.isfinite(ds["omega"].values) & (ds["omega"].values > 0)
+    if not regular.any():
+        return written, "No coefficient or RAO plots: no frequency between 0 and inf."
+    diagonal, coupling = _plotted_pairs(ds, regular)
+    for name, pairs in (("added_mass_damping", diagonal), ("coupling", coupling)):
+        if pairs:
+            written.append(_png(folder / f"{prefix}{name}.png",
+                                lambda p, pairs=pairs: plot_coefficients_vs_nu(ds, p, pairs=pairs)))
+    if "rao" in ds:
+        for dof, headings in _plotted_raos(ds, regular).items():
+            runs = {}
+            for i in headings:
+                run = ds.isel(wave_direction=[i])
+                # the flagged frequencies are the same for every heading: shade them once
+                runs[f"heading {np.degrees(float(ds['wave_direction'].values[i])):g} deg"] = (
+                    run if not runs else run.drop_vars("validity_flag", errors="ignore"))
+            written.append(_png(folder / f"{prefix}rao_{dof.lower()}.png",
+                                lambda p, dof=dof, runs=runs: plot_rao_vs_nu(runs, dof, p)))
+    return written, None
+
+
+def _png(path: Path, draw) -> Path:
+    """Draw into a hidden temporary PNG next to ``path``, then move it over ``path``."""
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.png")
+    try:
+        draw(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            tmp.unlink()
+        except OSError:
+            pass
+        raise
+    return path
+
+
+def _plotted_pairs(ds, regular) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
+    """(i, j) DOF pairs, i <= j, whose dimensionless added mass or damping is not negligible:
+    the diagonal ones and the couplings."""
+    from wavebody.dataset.dimensionless import dimensionless
+
+    nd = dimensionless(ds)
+    dofs = [str(d) for d in ds["radiating_dof"].values]
+    m = np.abs(np.nan_to_num(nd["M"].transpose("omega", "influenced_dof", "radiating_dof").values[regular]))
+    n = np.abs(np.nan_to_num(nd["N"].transpose("omega", "influenced_dof", "radiating_dof").values[regular]))
+    m_floor = PLOT_RELATIVE_FLOOR * float(m.max()) if m.size else 0.0
+    n_floor = PLOT_RELATIVE_FLOOR * float(n.max()) if n.size else 0.0
+    diagonal, coupling = [], []
+    for a in range(len(dofs)):
+        for b in range(a, len(dofs)):
+            if m[:, a, b].max() > m_floor or n[:, a, b].max() > n_floor:
+                (diagonal if a == b else coupling).append((dofs[a], dofs[b]))
+    return diagonal, coupling
+
+
+def _plotted_raos(ds, regular) -> dict[str, list[int]]:
+    """For each DOF whose response (|xi| / A, |xi| a / A for rotations) is not negligible, the
+    headings (indices) where it is not (elsewhere its phase is noise)."""
+    a = float(ds.attrs.get("length_scale", 1.0))
+    rao = ds["rao"].transpose("omega", "wave_direction", "radiating_dof")
+    amp = np.abs(np.nan_to_num(rao.values[regular]))
+    dofs = [str(d) for d in rao["radiating_dof"].values]
+    amp = amp * np.array([a if d in ("Roll", "Pitch", "Yaw") else 1.0 for d in dofs])
+    floor = PLOT_RELATIVE_FLOOR * float(amp.max()) if amp.size else 0.0
+    out = {}
+    for k, dof in enumerate(dofs):
+        headings = [int(i) for i in np.flatnonzero(amp[:, :, k].max(axis=0) > floor)]
+        if headings:
+            out[dof] = headings
+    return out
 
 
 def _motion(mesh: Mesh, case: Case, raw):
@@ -243,19 +450,10 @@ def _motion(mesh: Mesh, case: Case, raw):
     return statics, rao, None
 
 
-def _summary(case: Case, sizes, nb_panels: int, path: Path, elapsed: float) -> str:
+def _summary(case: Case, sizes, nb_panels: int, elapsed: float) -> str:
     omega = np.asarray(case.waves.omega, dtype=float)
     n_o, n_b = int(sizes["omega"]), int(sizes["wave_direction"])
     n_d = len(case.body.dofs)
-    lines = [
-        f"Solved {n_o} frequenc{'y' if n_o == 1 else 'ies'} (omega {omega.min():.4g} to {omega.max():.4g} rad/s) "
-        f"x {n_b} direction{'' if n_b == 1 else 's'} for {n_d} DOF{'' if n_d == 1 else 's'} "
-        f"on {nb_panels} panels in {elapsed:.1f} s.",
-        f"Results written to {path}",
-    ]
-    pending = [f for f in case.output.formats if f not in ("netcdf", "csv")]
-    if pending:
-        lines.append(f"Not written (not available in this version): {', '.join(pending)} output.")
-    if case.output.plots:
-        lines.append("Plots are not available in this version.")
-    return "\n".join(lines)
+    return (f"Solved {n_o} frequenc{'y' if n_o == 1 else 'ies'} (omega {omega.min():.4g} to {omega.max():.4g} rad/s) "
+            f"x {n_b} direction{'' if n_b == 1 else 's'} for {n_d} DOF{'' if n_d == 1 else 's'} "
+            f"on {nb_panels} panels in {elapsed:.1f} s.")

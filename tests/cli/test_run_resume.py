@@ -1,0 +1,112 @@
+"""Interrupted runs resume with ``wavebody run CASE --resume`` (real solver, small mesh)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from wavebody.cli.main import main
+from wavebody.io.netcdf import read_results
+
+CASE = """
+[environment]
+depth = {depth}
+
+[body]
+mesh = { shape = "sphere", radius = 1.0, center = [0.0, 0.0, 0.0], panels = 100 }
+mass = "displaced"
+center_of_mass = [0.0, 0.0, -0.2]
+radii_of_gyration = [0.6, 0.6, 0.6]
+
+[waves]
+omega = { start = 0.6, stop = 3.0, num = 6 }
+directions = [0.0, 30.0]
+
+[output]
+directory = "out"
+formats = ["netcdf", "wamit"]
+"""
+
+
+@pytest.fixture
+def solve_calls(monkeypatch):
+    """Record the frequencies of every call of the solver; ``interrupt_at`` makes that call raise
+    KeyboardInterrupt (as Ctrl-C would)."""
+    pytest.importorskip("wavebody.bem.wave_matrices")
+    from wavebody.bem import solver
+
+    real = solver.solve
+    calls: list[list[float]] = []
+    state = {"interrupt_at": None}
+
+    def recording(mesh, **kwargs):
+        if state["interrupt_at"] == len(calls):
+            raise KeyboardInterrupt
+        calls.append(np.asarray(kwargs["omega"]).tolist())
+        return real(mesh, **kwargs)
+
+    monkeypatch.setattr(solver, "solve", recording)
+    recording.calls, recording.state = calls, state
+    return recording
+
+
+def write(path, depth="inf"):
+    path.write_text(CASE.replace("{depth}", depth))
+    return path
+
+
+def test_interrupted_run_resumes_and_equals_an_uninterrupted_one(tmp_path, solve_calls, capsys):
+    whole = tmp_path / "whole"
+    whole.mkdir()
+    assert main(["run", str(write(whole / "case.toml")), "-q"]) == 0
+    reference = read_results(whole / "out" / "results.nc")
+    assert not (whole / "out" / "results.partial").exists()
+    assert len(solve_calls.calls) == 2  # 6 frequencies: two parts of 3
+
+    # interrupted while solving the second part: the first is kept
+    case = write(tmp_path / "case.toml")
+    solve_calls.calls.clear()
+    solve_calls.state["interrupt_at"] = 1
+    assert main(["run", str(case), "-q"]) == 130
+    err = capsys.readouterr().err
+    store = tmp_path / "out" / "results.partial"
+    assert f"wavebody: interrupted: 3 of 6 frequencies are kept in {store}; continue with --resume" in err
+    assert sorted(p.name for p in store.glob("omega_*.json")) == ["omega_0000.json", "omega_0001.json",
+                                                                 "omega_0002.json"]
+    assert not (tmp_path / "out" / "results.nc").exists()
+
+    # without --resume the kept frequencies are not thrown away
+    solve_calls.state["interrupt_at"] = None
+    assert main(["run", str(case), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert err.strip() == (f"wavebody: error: {store} holds 3 solved frequencies of an unfinished run of this case: "
+                           f"continue it with --resume, or delete that folder to start again")
+
+    # a changed case does not resume
+    changed = write(tmp_path / "case.toml", depth="8.0")
+    assert main(["run", str(changed), "--resume", "-q"]) == 2
+    err = capsys.readouterr().err
+    assert f"cannot resume from {store}: it was written for a different case (changed: water_depth)" in err
+    assert len(list(store.glob("omega_*.json"))) == 3
+
+    # the same case resumes: only the missing frequencies are solved, the results are identical
+    write(tmp_path / "case.toml")
+    solve_calls.calls.clear()
+    assert main(["run", str(case), "--resume"]) == 0
+    out = capsys.readouterr().out
+    assert len(solve_calls.calls) == 1
+    np.testing.assert_allclose(solve_calls.calls[0], [2.04, 2.52, 3.0])
+    assert "(3 of them kept from the interrupted run, solved before this one)" in out
+    assert not store.exists()
+    resumed = read_results(tmp_path / "out" / "results.nc")
+    xr.testing.assert_identical(resumed, reference)
+    for name in ("results.1", "results.3", "results.4", "results.hst"):
+        assert (tmp_path / "out" / name).read_text() == (whole / "out" / name).read_text()
+
+
+def test_resume_without_an_interrupted_run_solves_everything(tmp_path, solve_calls, capsys):
+    assert main(["run", str(write(tmp_path / "case.toml")), "--resume"]) == 0
+    out = capsys.readouterr().out
+    assert f"Nothing to resume in {tmp_path / 'out' / 'results.partial'}: all frequencies were solved." in out
+    assert sum(len(c) for c in solve_calls.calls) == 6
