@@ -26,6 +26,7 @@ from wavebody.bem.linear import factor_and_solve
 from wavebody.bem.panels import PanelArrays, generalized_normals, DOF_INDEX
 from wavebody.bem.rankine_matrices import rankine_influence, rankine_matrices
 from wavebody.bem.results import DOF_NAMES, RawResults
+from wavebody.bem.symmetry import half_mesh, resolve_planes, symmetrized
 from wavebody.checks.preflight import preflight
 from wavebody.errors import SolverError
 from wavebody.mesh.mesh import Mesh
@@ -99,6 +100,56 @@ class _Block:
                           s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab)
 
 
+class _SymmetricBlock:
+    """The blocks S_chi, X_chi of a mirror-symmetric influence (see :mod:`wavebody.bem.symmetry`).
+
+    ``field`` and ``src`` are the half (or quarter) panels; one :class:`_Block` per mirror image
+    g holds the influence of ``src`` on the mirrored collocation points g x_i.
+    """
+
+    def __init__(self, field: PanelArrays, src: PanelArrays, planes: tuple[str, ...], want_d: bool,
+                 water_depth: float):
+        import dataclasses
+
+        from wavebody.bem.symmetry import characters, group, mirrored_points
+
+        self.table = characters(planes)
+        self.blocks = []
+        for sign in group(planes):
+            mirrored = dataclasses.replace(field, centers=mirrored_points(field.centers, sign),
+                                           normals=mirrored_points(field.normals, sign))
+            self.blocks.append(_Block(mirrored, src, want_d, water_depth))
+
+    def matrices(self, k: float, tab, ftab) -> list[tuple[np.ndarray, np.ndarray]]:
+        """[(S_chi, X_chi)] for every character chi, at the quadrature wavenumber ``k``."""
+        per_image = [b.matrices(k, tab, ftab) for b in self.blocks]
+        out = []
+        for row in self.table:
+            s = sum(c * m[0] for c, m in zip(row, per_image))
+            x = sum(c * m[1] for c, m in zip(row, per_image))
+            out.append((s, x))
+        return out
+
+
+def _parts(matrices) -> list:
+    """The per-character list of a block's matrices (one entry without symmetry)."""
+    return matrices if isinstance(matrices, list) else [matrices]
+
+
+def _split_solve(solver, parts_matrices, rhs: np.ndarray, planes: tuple[str, ...]):
+    """Solve block by block: ``solver(s, x, v)`` on each character's part of ``rhs``; joined back.
+
+    ``solver`` returns one array or a tuple of arrays (hull and lid unknowns), each joined."""
+    from wavebody.bem.symmetry import join, split
+
+    if not planes:
+        return solver(*parts_matrices[0], rhs)
+    results = [solver(*m, v) for m, v in zip(parts_matrices, split(rhs, planes))]
+    if isinstance(results[0], tuple):
+        return tuple(join([r[k] for r in results], planes) for k in range(len(results[0])))
+    return join(results, planes)
+
+
 def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.ndarray, big_k: float,
                          label: str) -> tuple[np.ndarray, np.ndarray]:
     """Hull potentials phi and the lid's auxiliary potential psi from the extended integral equation.
@@ -169,7 +220,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
           g: float = 9.81, water_depth: float = np.inf, rotation_center=(0.0, 0.0, 0.0),
           dofs: Sequence[str] = DOF_NAMES, formulation: str = "direct", irregular_frequency_removal: bool = True,
           lid: Mesh | None = None, progress: bool = False, diagnostics: bool = True,
-          check: bool = True, kochin_theta: Sequence[float] | None = None) -> RawResults:
+          check: bool = True, kochin_theta: Sequence[float] | None = None,
+          symmetry: str | Sequence[str] = "auto") -> RawResults:
     """Added mass, damping and excitation of a rigid body for a sweep of frequencies.
 
     Parameters
@@ -207,6 +259,12 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     check : bool
         Run the pre-flight checks (:mod:`wavebody.checks.preflight`: panel size against the
         wavelength, depth, memory and time) and issue one grouped warning (the default).
+    symmetry : "auto", "none" or sequence of {"xz", "yz"}
+        Vertical symmetry planes to exploit (y = 0 and x = 0): detected from the panels by
+        default. The mesh is then rebuilt from its half or quarter (block order, see
+        :mod:`wavebody.bem.symmetry`), and each frequency solves 2 or 4 independent systems of
+        N/2 or N/4 unknowns; the results equal those of the full system to rounding. Zero and
+        infinite frequencies are solved without.
     kochin_theta : sequence of float, optional
         Directions (rad) of the Kochin functions; by default the uniform grid of
         :func:`wavebody.post.kochin.kochin_angles` that resolves the largest wavenumber of
@@ -251,11 +309,22 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
 
     if check:
         preflight(mesh, omega=omegas, water_depth=water_depth)
+    planes = resolve_planes(mesh, symmetry)
+    if planes and (np.any(omegas == 0.0) or np.any(np.isinf(omegas))):
+        log.info("zero or infinite frequency in the sweep: solved without the symmetry planes")
+        planes = ()
+    if planes:
+        mesh = symmetrized(mesh, planes)  # block order [H, g H, ...]
     p = PanelArrays.from_mesh(mesh)
     nrm = generalized_normals(p, rotation_center, dofs)
     want_d = formulation == "direct"
-    s0, s1, x0, x1 = rankine_matrices(p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights, want_d)
-    hull = _Block(p, p, want_d, water_depth, rankine=(s0 + s1, x0 + x1))
+    s0 = None
+    if planes:
+        half = PanelArrays.from_mesh(half_mesh(mesh, planes))
+        hull = _SymmetricBlock(half, half, planes, want_d, water_depth)
+    else:
+        s0, s1, x0, x1 = rankine_matrices(p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights, want_d)
+        hull = _Block(p, p, want_d, water_depth, rankine=(s0 + s1, x0 + x1))
     lid_panels = None
     if lid is not None and formulation != "direct":
         raise SolverError("irregular-frequency removal (a lid) is implemented for the direct formulation only")
@@ -274,9 +343,17 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             irregular = irregular_wavenumbers(mesh, water_depth=water_depth, k_max=1.2 * k_top,
                                               hull_sources=None if finite else s0)
     if lid is not None and lid.nb_faces > 0 and k_top >= k_lid:
+        if planes:
+            lid = symmetrized(lid, planes)
+            lid_half = PanelArrays.from_mesh(half_mesh(lid, planes))
+            blocks = {"SL": _SymmetricBlock(half, lid_half, planes, want_d, water_depth),
+                      "LS": _SymmetricBlock(lid_half, half, planes, want_d, water_depth),
+                      "LL": _SymmetricBlock(lid_half, lid_half, planes, want_d, water_depth)}
         lid_panels = PanelArrays.from_mesh(lid)
-        blocks = {"SL": _Block(p, lid_panels, want_d, water_depth), "LS": _Block(lid_panels, p, want_d, water_depth),
-                  "LL": _Block(lid_panels, lid_panels, want_d, water_depth)}
+        if not planes:
+            blocks = {"SL": _Block(p, lid_panels, want_d, water_depth),
+                      "LS": _Block(lid_panels, p, want_d, water_depth),
+                      "LL": _Block(lid_panels, lid_panels, want_d, water_depth)}
     t = load_deep_water_table()
     tab = (t.meta, t.lut, t.rings, t.coef)
     ftab_deep = placeholder_finite_depth_table()
@@ -323,7 +400,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         k = float(wavenumber(w, water_depth, g))
         ftab = tuple(prepare_finite_depth(w, water_depth, g)) if finite else ftab_deep
         kq = max(k, big_k)
-        s, x = hull.matrices(kq, tab, ftab)
+        mats = _parts(hull.matrices(kq, tab, ftab))
         # the user's headings, then (for Newman's relation) a uniform set over the full circle
         extra = newman_headings(k, radius) if diagnostics else np.zeros(0)
         heads = np.concatenate([betas, extra])
@@ -333,14 +410,16 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         phi_inc = np.stack([incident_potential(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
         phi_inc_mean = np.einsum("bnq,nq->bn", phi_inc, p.qweights) / p.areas[None, :]
         rhs = np.concatenate([nrm.astype(complex), -dphi_dn.T], axis=1)
-        phi = _potentials(formulation, s, x, rhs, label)
+        phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label), mats, rhs, planes)
         loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
         mu = None
         near = bool(np.any(np.abs(big_k - irregular) <= LID_BAND * irregular))
         if lid_panels is not None and big_k >= k_lid and (near or _haskind_flag(loads, dofs, size)):
             # near an irregular frequency: solve again with the lid (extended integral equation)
-            phi, mu = _potentials_with_lid(s, x, {key: b.matrices(kq, tab, ftab) for key, b in blocks.items()},
-                                           rhs, big_k, label)
+            lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in blocks.items()}
+            per_part = [(s, x, {key: m[c] for key, m in lid_mats.items()}) for c, (s, x) in enumerate(mats)]
+            phi, mu = _split_solve(lambda s, x, lb, v: _potentials_with_lid(s, x, lb, v, big_k, label), per_part, rhs,
+                                   planes)
             loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
             lid_used[iw] = True
         added[iw], damping[iw], d_all, fk_all, h_all = loads
@@ -364,7 +443,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         nb_panels=p.n, settings={"formulation": formulation, "green_function": "finite_depth" if finite else "deep_water",
                                  "lid_panels": 0 if lid_panels is None else lid_panels.n,
                                  "lid_from_wavenumber": float(k_lid) if lid_panels is not None else -1.0,
-                                 "lid_used": lid_used.astype(int).tolist(), "diagnostics": bool(diagnostics)},
+                                 "lid_used": lid_used.astype(int).tolist(), "diagnostics": bool(diagnostics),
+                                 "symmetry": list(planes)},
         body_size=size, panel_size=float(2.0 * p.radii.max()), kochin_theta=theta, kochin_radiation=kochin_rad if diagnostics else None,
         kochin_diffraction=kochin_dif if diagnostics else None, far_field_damping=far_field if diagnostics else None,
         newman_damping=newman if diagnostics else None, irregular_wavenumbers=irregular, lid_used=lid_used,

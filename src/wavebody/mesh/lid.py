@@ -135,36 +135,52 @@ def lid_mesh(hull: Mesh, *, panel_size: float | None = None, margin: float | Non
     panels = []
     for poly in solids:
         lo, hi = poly.min(axis=0), poly.max(axis=0)
-        n = np.maximum(1, np.ceil((hi - lo) / panel_size).astype(int))
+        # an even number of cells each way: a waterline symmetric about x = 0 or y = 0 gets a lid
+        # with no cell across the plane, so the lid shares the hull's symmetry
+        n = 2 * np.maximum(1, np.ceil((hi - lo) / (2.0 * panel_size)).astype(int))
         xs = np.linspace(lo[0], hi[0], n[0] + 1)
         ys = np.linspace(lo[1], hi[1], n[1] + 1)
         convex = _is_convex(poly)
         cell_area = (xs[1] - xs[0]) * (ys[1] - ys[0])
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        node_inside = _inside(np.stack([gx.ravel(), gy.ravel()], axis=1), poly).reshape(gx.shape)
+        for hole in holes:
+            node_inside &= ~_inside(np.stack([gx.ravel(), gy.ravel()], axis=1), hole).reshape(gx.shape)
+        pieces = []
         for i in range(n[0]):
             for j in range(n[1]):
                 cell = np.array([[xs[i], ys[j]], [xs[i + 1], ys[j]], [xs[i + 1], ys[j + 1]], [xs[i], ys[j + 1]]])
-                if convex:
-                    piece = _clip_convex(cell, poly)
-                else:
-                    piece = cell if np.all(_inside(cell, poly)) else np.zeros((0, 2))
+                corners_in = node_inside[i:i + 2, j:j + 2]
+                poly_in_cell = bool(np.any(_inside(poly, cell)))
+                if corners_in.all() and not poly_in_cell and not any(np.any(_inside(h, cell)) for h in holes):
+                    pieces.append(cell)  # wholly inside: no clipping
+                    continue
+                if not convex:
+                    continue  # non-convex waterline: whole cells only
+                if not corners_in.any() and not poly_in_cell:
+                    continue  # wholly outside (a convex polygon cannot cross a cell otherwise)
+                piece = _clip_convex(cell, poly)
                 if len(piece) < 3 or abs(_signed_area(piece)) < 1e-3 * cell_area:
                     continue
-                if any(np.any(_inside(piece, hole)) or np.any(_inside(hole, piece)) for hole in holes):
+                if any(np.any(_inside(piece, h)) or np.any(_inside(h, piece)) for h in holes):
                     continue  # the cell reaches into a hole: left out
-                if margin > 0 and min(_distance_to_polygon(piece.mean(axis=0)[None, :], q)[0]
-                                      for q in [poly, *holes]) < margin:
-                    continue
-                # fan into quads and triangles (all convex pieces)
-                k = 1
-                while k < len(piece) - 1:
-                    if k + 2 < len(piece):
-                        quad = [piece[0], piece[k], piece[k + 1], piece[k + 2]]
-                        k += 2
-                    else:
-                        quad = [piece[0], piece[k], piece[k + 1], piece[k + 1]]
-                        k += 1
-                    if abs(_signed_area(np.array(quad))) > 1e-9 * cell_area:  # no slivers from clipping
-                        panels.append([[p[0], p[1], 0.0] for p in quad])
+                pieces.append(piece)
+        if margin > 0 and pieces:
+            centroids = np.array([piece.mean(axis=0) for piece in pieces])
+            dist = np.min([_distance_to_polygon(centroids, q) for q in [poly, *holes]], axis=0)
+            pieces = [piece for piece, d in zip(pieces, dist) if d >= margin]
+        for piece in pieces:
+            # fan into quads and triangles (all convex pieces)
+            k = 1
+            while k < len(piece) - 1:
+                if k + 2 < len(piece):
+                    quad = [piece[0], piece[k], piece[k + 1], piece[k + 2]]
+                    k += 2
+                else:
+                    quad = [piece[0], piece[k], piece[k + 1], piece[k + 1]]
+                    k += 1
+                if abs(_signed_area(np.array(quad))) > 1e-9 * cell_area:  # no slivers from clipping
+                    panels.append([[p[0], p[1], 0.0] for p in quad])
     if not panels:
         return None
     return Mesh.from_panels(np.array(panels, dtype=float), name=f"{hull.name}_lid")

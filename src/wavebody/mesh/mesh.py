@@ -252,8 +252,11 @@ class Mesh:
 
 
 def _reverse(faces: np.ndarray) -> np.ndarray:
-    """Reverse vertex order, keeping triangles in the repeated-last-vertex form."""
-    out = faces[:, ::-1].copy()  # (3, 2, 1, 0) for quads; triangle (a,b,c,c) -> (c,c,b,a)
+    """Reverse vertex order, keeping the first vertex (so a quadrilateral keeps its diagonals and a
+    mirrored panel has exactly the mirrored centroid, normal and quadrature points) and triangles
+    in the repeated-last-vertex form with the same vertex repeated (the collapsed edge of the 2 x 2
+    Gauss rule stays where it was): (a, b, c, d) -> (a, d, c, b), (a, b, c, c) -> (b, a, c, c)."""
+    out = faces[:, [0, 3, 2, 1]].copy()
     tri = faces[:, 3] == faces[:, 2]
-    out[tri] = np.stack([faces[tri, 2], faces[tri, 1], faces[tri, 0], faces[tri, 0]], axis=1)
+    out[tri] = np.stack([faces[tri, 1], faces[tri, 0], faces[tri, 2], faces[tri, 2]], axis=1)
     return out
