@@ -1,28 +1,115 @@
-"""Dense linear solve: factor once per frequency, solve every right-hand side in one call."""
+"""Dense linear solve: factor once per frequency, solve every right-hand side in one call.
+
+After the LU factorisation, LAPACK's ``gecon`` estimates the reciprocal condition number of the
+matrix in the 1-norm from the factors, in O(N^2) operations (negligible next to the O(N^3)
+factorisation). A system whose estimate is below :data:`SINGULAR_RCOND` is refused as singular,
+one below :data:`ILL_CONDITIONED_RCOND` is solved with a logged warning, and a solution with
+non-finite values is refused: a bad frequency is never passed on silently.
+
+Example
+-------
+>>> import numpy as np
+>>> from wavebody.bem.linear import factor_and_solve
+>>> factor_and_solve(np.array([[2.0, 0.0], [0.0, 4.0]]), np.array([[2.0], [2.0]]), label="omega = 1 rad/s")
+array([[1. ],
+       [0.5]])
+>>> factor_and_solve(np.ones((2, 2)), np.ones((2, 1)), label="omega = 1 rad/s")  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+wavebody.errors.SolverError: omega = 1 rad/s: the boundary-element system is singular ...
+"""
 
 from __future__ import annotations
 
+import logging
+import math
+
 import numpy as np
 import scipy.linalg
+from scipy.linalg.lapack import get_lapack_funcs
 
 from wavebody.errors import SolverError
+
+logger = logging.getLogger(__name__)
+
+#: Below this reciprocal condition number (1-norm estimate) the system is singular: refused.
+SINGULAR_RCOND = 1e-12
+#: Below this one it is ill-conditioned (about half the significant digits lost): a warning is logged.
+ILL_CONDITIONED_RCOND = 1e-8
+
+_HINT = ("duplicate, overlapping or degenerate panels? an irregular frequency without irregular-frequency "
+         "removal?")
+
+
+def _first_bad(values: np.ndarray) -> str:
+    """'k of n entries are non-finite, the first at (i, j)' for messages."""
+    bad = ~np.isfinite(values)
+    where = tuple(int(i) for i in np.unravel_index(int(np.flatnonzero(bad)[0]), values.shape))
+    return f"{int(bad.sum())} of {values.size} entries are non-finite (nan or inf), the first at {where}"
 
 
 def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") -> np.ndarray:
     """Solve ``matrix @ x = rhs`` for all columns of ``rhs`` with one LU factorisation.
 
+    Parameters
+    ----------
+    matrix : (n, n) float or complex array
+        The system matrix; it may be overwritten (the factors are stored in place when its
+        layout allows).
+    rhs : (n,) or (n, m) array
+        Right-hand sides.
+    label : str
+        What is being solved, for messages: typically ``"omega = 1.5 rad/s"``.
+
+    Returns
+    -------
+    (n,) or (n, m) array
+        The solution.
+
     Raises
     ------
     SolverError
-        If the matrix is singular to working precision or holds non-finite entries.
+        Naming ``label``: if the matrix or right-hand side holds non-finite entries, the matrix
+        is singular to working precision (reciprocal condition estimate below
+        :data:`SINGULAR_RCOND`), or the solution holds non-finite values.
+
+    Notes
+    -----
+    An ill-conditioned system (estimate below :data:`ILL_CONDITIONED_RCOND`) is solved, and a
+    warning is logged on ``wavebody.bem.linear`` saying how many digits may be lost.
     """
-    if not np.all(np.isfinite(matrix)):
-        raise SolverError(f"{label}: the influence matrix has non-finite entries")
-    try:
-        lu, piv = scipy.linalg.lu_factor(matrix, overwrite_a=True, check_finite=False)
-    except (np.linalg.LinAlgError, ValueError) as exc:  # pragma: no cover - LAPACK failure
-        raise SolverError(f"{label}: LU factorisation failed ({exc})") from exc
-    d = np.abs(np.diag(lu))
-    if d.min() <= 1e-14 * d.max():
-        raise SolverError(f"{label}: the boundary-element system is singular (pivot ratio {d.min() / d.max():.1e})")
-    return scipy.linalg.lu_solve((lu, piv), rhs, check_finite=False)
+    where = label or "linear solve"
+    a = np.asarray(matrix)
+    b = np.asarray(rhs)
+    if a.ndim != 2 or a.shape[0] != a.shape[1] or a.shape[0] == 0:
+        raise SolverError(f"{where}: the system matrix must be square and non-empty, got shape {a.shape}")
+    if b.ndim not in (1, 2) or b.shape[0] != a.shape[0]:
+        raise SolverError(f"{where}: the right-hand side has shape {b.shape}, the matrix {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise SolverError(f"{where}: the influence matrix has non-finite entries: {_first_bad(a)}")
+    if not np.all(np.isfinite(b)):
+        raise SolverError(f"{where}: the right-hand side has non-finite entries: {_first_bad(b)}")
+    anorm = float(np.abs(a).sum(axis=0).max())  # the 1-norm, taken before the factors overwrite a
+    getrf, gecon = get_lapack_funcs(("getrf", "gecon"), (a,))
+    lu, piv, info = getrf(a, overwrite_a=True)
+    if info < 0:  # pragma: no cover - an argument error inside LAPACK
+        raise SolverError(f"{where}: LU factorisation failed (LAPACK getrf info = {info})")
+    if info > 0:  # an exactly zero pivot
+        rcond = 0.0
+    else:
+        rcond, _ = gecon(lu, anorm, norm="1")
+        rcond = float(rcond)
+    if not rcond >= SINGULAR_RCOND:  # also catches a nan estimate
+        raise SolverError(
+            f"{where}: the boundary-element system is singular (reciprocal condition number {rcond:.1e} "
+            f"< {SINGULAR_RCOND:.0e}, {a.shape[0]} unknowns); {_HINT}"
+        )
+    if rcond < ILL_CONDITIONED_RCOND:
+        logger.warning(
+            "%s: the boundary-element system is ill-conditioned (reciprocal condition number %.1e): about %d "
+            "significant digits may be lost; %s", where, rcond, int(-math.log10(rcond)), _HINT)
+    x = scipy.linalg.lu_solve((lu, piv), b, check_finite=False)
+    if not np.all(np.isfinite(x)):
+        raise SolverError(f"{where}: the solution has non-finite values ({_first_bad(x)}): the system is too "
+                          f"badly scaled to solve; {_HINT}")
+    return x

@@ -604,10 +604,11 @@ def _waves(source: str, table: Mapping[str, Any], env: Environment) -> Waves:
                               f"{MAX_DEGREES:g}; got {_fmt(v)}")
             degrees.append(float(v))
         _distinct(ctx, "directions", value, degrees, "degrees")
-        for i, a in enumerate(degrees):
-            for b in degrees[:i]:
-                if (a - b) % 360.0 == 0.0:
-                    raise ctx.bad("directions", value, f"{b:g} and {a:g} degrees are the same direction")
+        turns: dict[float, float] = {}
+        for a in degrees:
+            b = turns.setdefault(a % 360.0, a)
+            if b != a:
+                raise ctx.bad("directions", value, f"{b:g} and {a:g} degrees are the same direction")
         directions = tuple(float(v) for v in np.deg2rad(degrees))
     else:
         directions = (0.0,)

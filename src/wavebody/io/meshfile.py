@@ -23,6 +23,7 @@ import numpy as np
 
 from wavebody.errors import MeshError, MeshReadError
 from wavebody.mesh.mesh import Mesh
+from wavebody.mesh.quality import COORDINATE_LIMIT  # the largest coordinate magnitude (m) accepted
 
 #: Symmetry planes a mesh file may declare: ``"yz"`` is the plane x = 0 (WAMIT ISX = 1) and
 #: ``"xz"`` the plane y = 0 (WAMIT ISY = 1, Nemoh isym = 1).
@@ -119,6 +120,8 @@ def _read_lines(path: str | os.PathLike[str]) -> list[str]:
         raise MeshReadError(f"{label}: permission denied") from None
     except OSError as exc:
         raise MeshReadError(f"{label}: cannot be read ({exc.strerror or exc})") from None
+    except ValueError as exc:  # e.g. an embedded NUL character in the path
+        raise MeshReadError(f"{label!r}: not a valid file name ({exc})") from None
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:
@@ -228,17 +231,65 @@ def _build_mesh(
         mesh = Mesh(vertices, _canonical_faces(faces), name=name)
     except MeshError as exc:
         raise MeshReadError(f"{label}: {exc}") from exc
+    _check_magnitude(mesh, label, panel_lines)
     with np.errstate(all="ignore"):
         areas = mesh.areas
         size = mesh.radii
         tiny = ~(areas > 1e-12 * size * size) | ~(size > 0.0)
     if np.any(tiny):
         i = int(np.flatnonzero(tiny)[0])
+        more = int(np.count_nonzero(tiny)) - 1
+        others = f"; {more} more degenerate panel{'s' if more > 1 else ''} after it" if more else ""
         raise MeshReadError(
-            f"{label}, line {int(panel_lines[i])}: panel {i + 1} is degenerate (zero or non-finite "
-            f"area, corners {mesh.corners[i].tolist()})"
+            f"{label}, line {int(panel_lines[i])}: panel {i + 1} is degenerate (zero area): "
+            f"{_why_degenerate(mesh.faces[i], mesh.corners[i])}; corners {mesh.corners[i].tolist()}{others}"
         )
     return mesh
+
+
+def _why_degenerate(face: np.ndarray, corners: np.ndarray) -> str:
+    """Why a panel of zero area is so, for messages: too few corners, a bow tie, or collinear corners."""
+    distinct = len(set(face.tolist()))
+    if distinct < 3:
+        return f"it has only {distinct} distinct corner{'s' if distinct > 1 else ''}"
+    if distinct == 4:
+        # a quadrilateral whose two halves (0, 1, 2) and (0, 2, 3) face opposite ways crosses itself
+        with np.errstate(all="ignore"):
+            first = np.cross(corners[1] - corners[0], corners[2] - corners[0])
+            second = np.cross(corners[2] - corners[0], corners[3] - corners[0])
+            other1 = np.cross(corners[2] - corners[1], corners[3] - corners[1])
+            other2 = np.cross(corners[3] - corners[1], corners[0] - corners[1])
+            scale = np.max(np.abs(corners - corners.mean(axis=0))) ** 4  # numpy: never OverflowError
+            crossing = bool(np.dot(first, second) < -1e-18 * scale or np.dot(other1, other2) < -1e-18 * scale)
+        if crossing:
+            return ("the quadrilateral is twisted into a bow tie, its edges cross (are its corners listed "
+                    "out of order?)")
+    return "its corners are collinear or coincide"
+
+
+def _check_magnitude(mesh: Mesh, label: str, panel_lines: np.ndarray) -> None:
+    """MeshReadError if a coordinate exceeds :data:`COORDINATE_LIMIT` in magnitude.
+
+    The message names the first panel using such a vertex, with its line, or the vertex when no
+    panel uses it.
+    """
+    big = np.abs(mesh.vertices).max(axis=1) > COORDINATE_LIMIT
+    if not np.any(big):
+        return
+    using = np.flatnonzero(big[mesh.faces].any(axis=1))
+    if using.size:
+        i = int(using[0])
+        corners = mesh.corners[i]
+        value = float(corners.reshape(-1)[np.argmax(np.abs(corners).reshape(-1))])
+        where, subject = f"{label}, line {int(panel_lines[i])}", f"panel {i + 1}"
+    else:
+        k = int(np.flatnonzero(big)[0])
+        value = float(mesh.vertices[k][np.argmax(np.abs(mesh.vertices[k]))])
+        where, subject = label, f"vertex {k + 1}"
+    raise MeshReadError(
+        f"{where}: {subject} has a coordinate {value:.6g}, beyond {COORDINATE_LIMIT:.0e} m in magnitude "
+        f"(not a hull in metres: wrong units or a corrupt file?)"
+    )
 
 
 # ---------------------------------------------------------------------------------------- writing

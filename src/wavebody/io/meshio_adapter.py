@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from wavebody.errors import MeshError, MeshReadError, WavebodyWarning
-from wavebody.io.meshfile import MeshFile, _label, _mesh_of
+from wavebody.io.meshfile import COORDINATE_LIMIT, MeshFile, _label, _mesh_of
 from wavebody.mesh.mesh import Mesh
 
 __all__ = ["read", "write", "EXTENSIONS"]
@@ -74,9 +74,10 @@ def _panels(blocks: list[tuple[str, np.ndarray]], label: str) -> tuple[np.ndarra
         if kind in _SURFACE:
             if data.ndim != 2 or data.shape[1] != _SURFACE[kind]:
                 raise MeshReadError(f"{label}: cell block {b + 1} of {kind} cells has shape {data.shape}")
+            data = _point_numbers(data, f"{label}: cell block {b + 1} of {kind} cells")
             if kind == "triangle":
                 data = np.concatenate([data, data[:, 2:3]], axis=1)
-            faces.append(data.astype(np.int64))
+            faces.append(data)
             taken.append((kind, b, len(data)))
         elif kind in _IGNORED:
             continue
@@ -98,6 +99,67 @@ def _panels(blocks: list[tuple[str, np.ndarray]], label: str) -> tuple[np.ndarra
         warnings.warn(f"{label}: {volume} volume cells ignored; the surface cells are used as panels",
                       WavebodyWarning, stacklevel=3)
     return np.concatenate(faces), taken
+
+
+def _point_numbers(data: np.ndarray, where: str) -> np.ndarray:
+    """Cell connectivity as int64, or MeshReadError when it holds anything but integers in range."""
+    if data.dtype.kind in "iu" and (data.size == 0 or int(data.max()) < 2**63):
+        return data.astype(np.int64)
+    try:
+        values = data.astype(np.float64) if data.dtype.kind != "O" else None
+        if values is None:  # Python objects: exact integers only
+            out = np.array([int(v) if isinstance(v, (int, np.integer)) and -2**63 <= int(v) < 2**63 else None
+                            for v in data.reshape(-1)], dtype=object)
+            if any(v is None for v in out):
+                raise ValueError
+            return out.astype(np.int64).reshape(data.shape)
+    except (TypeError, ValueError, OverflowError):
+        raise MeshReadError(f"{where} hold point numbers that are not integers") from None
+    if not np.all(np.isfinite(values)) or np.any(values != np.round(values)) or np.any(np.abs(values) >= 2**62):
+        raise MeshReadError(f"{where} hold point numbers that are not integers")
+    return values.astype(np.int64)
+
+
+def _guard_against_hangs(path: Path, fmt: str, label: str) -> None:
+    """MeshReadError for truncated headers on which meshio's readers loop forever.
+
+    meshio 5.3's PLY and OFF readers skip to the next significant header line in a loop that never
+    ends at the end of the file; a file cut inside its header would hang the program.
+    """
+    if fmt not in ("ply", "off"):
+        return
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise MeshReadError(f"{label}: cannot be read ({exc.strerror or exc})") from None
+    if fmt == "ply":  # read in binary mode, each line decoded as UTF-8 and stripped
+        raw_lines = data.split(b"\n")
+        try:
+            first = raw_lines[0].decode().strip()
+        except UnicodeDecodeError:
+            return
+        if first != "ply":
+            return
+        for raw in raw_lines[1:]:
+            try:
+                line = raw.decode().strip()
+            except UnicodeDecodeError:
+                return  # meshio stops there with an error
+            if line == "end_header":
+                return
+            words = line.split()
+            if len(words) == 3 and words[0] == "element" and words[2].isdigit() and int(words[2]) > len(data):
+                # meshio would loop that many times over the end of the file
+                raise MeshReadError(f"{label}: the PLY header announces {words[2]} elements '{words[1]}', more than "
+                                    f"the {len(data)} bytes of the file hold (corrupt header?)")
+        raise MeshReadError(f"{label}: the PLY header has no 'end_header' line (truncated file?)")
+    try:  # OFF is read in text mode: universal newlines
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        return
+    lines = [line.strip() for line in text.replace("\r\n", "\n").replace("\r", "\n").split("\n")]
+    if lines[0] == "OFF" and not any(line and line[0] != "#" for line in lines[1:]):
+        raise MeshReadError(f"{label}: the OFF file ends after its first line (no vertex and face counts)")
 
 
 def _check_panels(vertices: np.ndarray, faces: np.ndarray, taken: list[tuple[str, int, int]], label: str,
@@ -164,9 +226,11 @@ def read(path: str | os.PathLike[str], *, format: str | None = None) -> MeshFile
     module = getattr(meshio, fmt, None) if fmt in known else None
     if module is None or not callable(getattr(module, "read", None)):
         raise MeshReadError(f"{label}: meshio has no reader for the format {fmt!r}; known: {', '.join(known)}")
+    _guard_against_hangs(p, fmt, label)
     try:
         # the format's own reader: meshio.read() prints and exits the interpreter on some errors
-        data = module.read(str(p))
+        with np.errstate(all="ignore"):  # a corrupt file makes meshio cast nan to int...: checked below
+            data = module.read(str(p))
     except (KeyboardInterrupt, MemoryError):
         raise
     except Exception as exc:  # meshio raises ReadError, ValueError, IndexError, struct.error...
@@ -180,12 +244,21 @@ def read(path: str | os.PathLike[str], *, format: str | None = None) -> MeshFile
     blocks = [(str(block.type), np.asarray(block.data)) for block in data.cells]
     faces, taken = _panels(blocks, label)
     if faces.min() < 0 or faces.max() >= len(points):
-        raise MeshReadError(f"{label}: a cell refers to point {int(faces.max())}, but there are {len(points)} points")
+        wrong = int(faces.min()) if faces.min() < 0 else int(faces.max())
+        raise MeshReadError(f"{label}: a cell refers to point {wrong} (numbered from 0), but there are {len(points)} "
+                            f"points")
     bad = ~np.all(np.isfinite(points), axis=1)
     used, faces = np.unique(faces, return_inverse=True)
     if np.any(bad[used]):
         k = int(used[np.flatnonzero(bad[used])[0]])
         raise MeshReadError(f"{label}: point {k + 1} has a non-finite coordinate {points[k].tolist()}")
+    big = np.abs(points[used]).max(axis=1) > COORDINATE_LIMIT
+    if np.any(big):
+        k = int(used[np.flatnonzero(big)[0]])
+        raise MeshReadError(
+            f"{label}: point {k + 1} has a coordinate beyond {COORDINATE_LIMIT:.0e} m in magnitude "
+            f"{points[k].tolist()} (not a hull in metres: wrong units or a corrupt file?)"
+        )
     mesh = _check_panels(points[used], faces.reshape(-1, 4), taken, label, p.stem or "mesh")
 
     cells: dict[str, int] = {}

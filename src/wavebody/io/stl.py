@@ -45,6 +45,7 @@ from wavebody import __version__
 from wavebody.errors import MeshError, MeshReadError, WavebodyWarning
 from wavebody.io.meshfile import (
     _FLOAT_RE,
+    COORDINATE_LIMIT,
     _NONFINITE,
     MeshFile,
     _atomic_write_text,
@@ -75,6 +76,8 @@ def _read_bytes(path: str | os.PathLike[str], label: str) -> bytes:
         raise MeshReadError(f"{label}: permission denied") from None
     except OSError as exc:
         raise MeshReadError(f"{label}: cannot be read ({exc.strerror or exc})") from None
+    except ValueError as exc:  # e.g. an embedded NUL character in the path
+        raise MeshReadError(f"{label!r}: not a valid file name ({exc})") from None
 
 
 def _is_ascii(data: bytes) -> bool:
@@ -252,6 +255,14 @@ def _facets_to_mesh(corners: np.ndarray, where: np.ndarray, unit: str, label: st
                     merge_rtol: float) -> Mesh:
     """A Mesh from facet corners (m, 3, 3): vertices merged, degenerate facets dropped (warning)."""
     flat = corners.reshape(-1, 3)
+    big = np.abs(corners).max(axis=(1, 2)) > COORDINATE_LIMIT
+    if np.any(big):
+        i = int(np.flatnonzero(big)[0])
+        value = float(corners[i].reshape(-1)[np.argmax(np.abs(corners[i]).reshape(-1))])
+        raise MeshReadError(
+            f"{label}, {unit} {int(where[i])}: facet {i + 1} has a coordinate {value:.6g}, beyond "
+            f"{COORDINATE_LIMIT:.0e} m in magnitude (not a hull in metres: wrong units or a corrupt file?)"
+        )
     size = float(np.max(np.ptp(flat, axis=0)))
     tol = merge_rtol * size
     vertices, index = _merge_vertices(flat, tol)

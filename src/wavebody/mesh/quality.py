@@ -11,6 +11,7 @@ Finding codes
 ========================= ======== ===========================================================
 code                      severity meaning
 ========================= ======== ===========================================================
+``huge_coordinates``      error    coordinates beyond 1e12 m (the other checks are skipped)
 ``degenerate_panel``      error    zero area, or fewer than three distinct corners
 ``twisted_panel``         error    a self-intersecting ("bow-tie") quadrilateral
 ``warped_panel``          warning  a quadrilateral far from planar (warp > 5 % of its diameter)
@@ -81,6 +82,9 @@ ASPECT_FRACTION = 0.10
 MASS_RATIO_LIMIT = 100.0
 #: Without a mass, a bounding box larger than this (m) suggests a mesh in millimetres.
 SIZE_LIMIT = 1000.0
+#: Largest coordinate magnitude (m) of a hull; beyond it the mesh cannot be in metres (it is a million
+#: kilometres) and squared sizes and volumes would overflow.
+COORDINATE_LIMIT = 1e12
 #: Number of panel numbers (or places) quoted in a message.
 QUOTED = 5
 
@@ -259,18 +263,27 @@ def check_mesh(
         If an option is invalid (the message names it and its value).
     """
     depth, mass, rho, planes = _validated_options(water_depth, mass, rho, symmetry)
-    geo = _Geometry(mesh)
-    topo = _Topology(geo)
-    findings: list[Finding] = []
-    findings += _panel_shape_findings(geo)
-    findings += _duplicate_findings(topo)
-    findings += _orientation_findings(geo, topo)
-    findings += _edge_findings(geo, topo, planes, depth=depth)
-    findings += _position_findings(geo, depth=depth, wetted=wetted, planes=planes)
-    findings += _piece_findings(topo)
-    findings += _unit_findings(geo, mass=mass, rho=rho, factor=2 ** len(planes))
-    findings += _aspect_findings(geo)
-    findings.sort(key=lambda f: f.severity != "error")  # stable: errors first
+    # absurd sizes (a corrupt file, wrong units) must give findings, not overflow warnings
+    with np.errstate(all="ignore"):
+        geo = _Geometry(mesh)
+        topo = _Topology(geo)
+        findings = _coordinate_findings(geo)
+        if not findings:  # with coordinates beyond the limit the other checks mean nothing
+            findings += _panel_shape_findings(geo)
+            findings += _duplicate_findings(topo)
+            findings += _orientation_findings(geo, topo)
+            findings += _edge_findings(geo, topo, planes, depth=depth)
+            findings += _position_findings(geo, depth=depth, wetted=wetted, planes=planes)
+            findings += _piece_findings(topo)
+            findings += _unit_findings(geo, mass=mass, rho=rho, factor=2 ** len(planes))
+            findings += _aspect_findings(geo)
+        findings.sort(key=lambda f: f.severity != "error")  # stable: errors first
+        return _report(mesh, geo, topo, findings, planes)
+
+
+def _report(mesh: Mesh, geo: _Geometry, topo: _Topology, findings: list[Finding],
+            planes: tuple[str, ...]) -> MeshReport:
+    """The MeshReport of :func:`check_mesh`: the findings and the summary numbers."""
     lo, hi = geo.vertices.min(axis=0), geo.vertices.max(axis=0)
     usable = geo.size[geo.valid] if np.any(geo.valid) else geo.size
     report = MeshReport(
@@ -477,6 +490,20 @@ def _components(n: int, first: np.ndarray, second: np.ndarray) -> np.ndarray:
 
 
 # ====================================================================== the individual checks
+def _coordinate_findings(geo: _Geometry) -> list[Finding]:
+    big = np.flatnonzero(np.abs(geo.corners).max(axis=(1, 2)) > COORDINATE_LIMIT)
+    if not big.size:
+        return []
+    i = int(big[0])
+    value = float(geo.corners[i].reshape(-1)[np.argmax(np.abs(geo.corners[i]).reshape(-1))])
+    return [Finding(
+        "huge_coordinates", "error",
+        f"{_count(big, 'panel has', 'panels have')} coordinates beyond {COORDINATE_LIMIT:.0e} m in magnitude "
+        f"(not a hull in metres: wrong units or corrupt data?): {_panel_list(big)}; panel {i} has a coordinate "
+        f"{value:.6g} m; the other checks were skipped",
+        _tuple(big))]
+
+
 def _panel_shape_findings(geo: _Geometry) -> list[Finding]:
     out = []
     bad = np.flatnonzero(geo.degenerate)
@@ -568,7 +595,7 @@ def _orientation_findings(geo: _Geometry, topo: _Topology) -> list[Finding]:
             f"normals are not consistently oriented: {which} (panels {i} and {j} run the same way along "
             f"their shared edge {_points(edge)}); reverse the vertex order of the wrong ones",
             _tuple(bad)))
-    if geo.volume < -1e-9 * geo.scale**3:
+    if geo.volume < -1e-9 * np.float64(geo.scale) ** 3:
         out.append(Finding(
             "inward_normals", "error",
             f"normals point into the body (signed volume {geo.volume:.6g} m^3 < 0); flip with mesh.flipped()",
@@ -656,10 +683,14 @@ def _position_findings(geo: _Geometry, *, depth: float, wetted: bool, planes: tu
         bad = np.flatnonzero(low < -depth - tol)
         if bad.size:
             i = int(bad[np.argmin(low[bad])])
+            if np.all(z.max(axis=1) < -depth - tol):
+                which = f"the whole body is deeper than the water: all {_count(bad, 'panel')} lie below it"
+            else:
+                which = f"{_count(bad, 'panel')} below it: {_panel_list(bad)}"
             out.append(Finding(
                 "below_sea_bed", "error",
                 f"the body reaches z = {low[i]:.6g} m (panel {i}), below the sea bed at z = {-depth:.6g} m "
-                f"(water depth {depth:.6g} m): {_count(bad, 'panel')} below it: {_panel_list(bad)}",
+                f"(water depth {depth:.6g} m): {which}",
                 _tuple(bad)))
     for plane in planes:
         k = _PLANE_AXIS[plane]
