@@ -59,21 +59,36 @@ def worker(args) -> dict:
     kas = table[np.unique(np.round(np.linspace(0, len(table) - 1, args.nfreq)).astype(int))]
     omega = np.sqrt(kas * G)
     depth = np.inf if args.depth == "inf" else float(args.depth)
-    out = {"panels": mesh.nb_faces}
+    from wavebody.bem.symmetry import detect_planes, half_mesh
+
+    planes = detect_planes(mesh) if args.symmetry == "planes" else ()
+    out = {"panels": mesh.nb_faces, "planes": "+".join(planes) or "none"}
+    if args.symmetry == "planes" and not planes:
+        print("JSON" + json.dumps({**out, "error": "no symmetry plane"}))
+        return out
     if args.solver == "wavebody":
         from wavebody.bem.solver import solve
 
-        solve(mesh, omega=omega[:1], rho=RHO, g=G, water_depth=depth)  # compile / load the numba cache
+        sym = "auto" if planes else "none"
+        solve(mesh, omega=omega[:1], rho=RHO, g=G, water_depth=depth, symmetry=sym)  # compile / load numba's cache
         times = []
         for _ in range(args.repeat):
             t0 = time.perf_counter()
-            res = solve(mesh, omega=omega, wave_direction=[0.0], rho=RHO, g=G, water_depth=depth)
+            res = solve(mesh, omega=omega, wave_direction=[0.0], rho=RHO, g=G, water_depth=depth, symmetry=sym)
             times.append((time.perf_counter() - t0) / len(omega))
         a33 = res.added_mass[:, 2, 2]
     elif args.solver == "capytaine":
         import capytaine as cpt
 
-        cmesh = cpt.Mesh(vertices=np.array(mesh.vertices), faces=np.array(mesh.faces))
+        if planes:
+            part = half_mesh(mesh, planes)  # the quarter (x > 0, y > 0) or the half
+            cmesh = cpt.Mesh(vertices=np.array(part.vertices), faces=np.array(part.faces))
+            if "xz" in planes:
+                cmesh = cpt.ReflectionSymmetricMesh(half=cmesh, plane="xOz")
+            if "yz" in planes:
+                cmesh = cpt.ReflectionSymmetricMesh(half=cmesh, plane="yOz")
+        else:
+            cmesh = cpt.Mesh(vertices=np.array(mesh.vertices), faces=np.array(mesh.faces))
         body = cpt.FloatingBody(mesh=cmesh, dofs=cpt.rigid_body_dofs(rotation_center=(0, 0, 0)))
         solver = cpt.BEMSolver()
         cdepth = np.inf if args.depth == "inf" else depth
@@ -116,9 +131,9 @@ def worker(args) -> dict:
     return out
 
 
-def run(solver, case, panels, depth, nfreq, repeat):
+def run(solver, case, panels, depth, nfreq, repeat, symmetry="none"):
     cmd = [sys.executable, __file__, "--worker", solver, "--case", case, "--panels", str(panels), "--depth",
-           str(depth), "--nfreq", str(nfreq), "--repeat", str(repeat)]
+           str(depth), "--nfreq", str(nfreq), "--repeat", str(repeat), "--symmetry", symmetry]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     for line in proc.stdout.splitlines():
         if line.startswith("JSON"):
@@ -139,6 +154,9 @@ def main(argv=None):
     p.add_argument("--cases", default="hemisphere,cylinder,barge", help="comma-separated cases")
     p.add_argument("--sizes", default="500,2000", help="comma-separated panel counts")
     p.add_argument("--depths", default="inf,2", help="comma-separated water depths (m; a = 1 m), inf for deep")
+    p.add_argument("--symmetry", default="none", choices=["none", "planes"], help=argparse.SUPPRESS)
+    p.add_argument("--symmetries", default="none,planes",
+                   help="rows without symmetry ('none') and with the body's symmetry planes ('planes')")
     args = p.parse_args(argv)
     if args.worker:
         worker(argparse.Namespace(**{**vars(args), "solver": args.worker}))
@@ -149,24 +167,28 @@ def main(argv=None):
     except ImportError:
         have_cpt = False
     if args.quick:
-        cases = [("hemisphere", 300, "inf")]
+        cases = [("hemisphere", 300, "inf", "none"), ("hemisphere", 300, "inf", "planes")]
         nfreq, repeat = 2, 1
     else:
         sizes = [int(v) for v in args.sizes.split(",")]
-        cases = [(c, n, d) for c in args.cases.split(",") for n in sizes for d in args.depths.split(",")]
+        cases = [(c, n, d, y) for c in args.cases.split(",") for n in sizes for d in args.depths.split(",")
+                 for y in args.symmetries.split(",")]
         nfreq, repeat = args.nfreq, args.repeat
-    header = (f"{'case':<11}{'depth':>6}{'panels':>7} | {'wavebody s/freq':>15}{'MB':>7} | {'capytaine s/freq':>16}"
+    header = (f"{'case':<11}{'depth':>6}{'panels':>7}{'symmetry':>9} | {'wavebody s/freq':>15}{'MB':>7} | "
+              f"{'capytaine s/freq':>16}"
               f"{'MB':>7} | {'ratio':>6} | {'LU floor s':>10}{'wb/LU':>6} | {'a33 err wb':>10}{'a33 err cpt':>12}")
     print(header)
     print("-" * len(header))
-    for case, n, depth in cases:
-        wb = run("wavebody", case, n, depth, nfreq, repeat)
-        cp = run("capytaine", case, n, depth, nfreq, repeat) if have_cpt else {"error": "n/a"}
+    for case, n, depth, symmetry in cases:
+        wb = run("wavebody", case, n, depth, nfreq, repeat, symmetry)
+        if wb.get("error") == "no symmetry plane":
+            continue
+        cp = run("capytaine", case, n, depth, nfreq, repeat, symmetry) if have_cpt else {"error": "n/a"}
         lu = run("lu", case, n, depth, nfreq, repeat)
         f = lambda d, k, fmt: (format(d[k], fmt) if k in d else "n/a")  # noqa: E731
         ratio = f"{wb['time'] / cp['time']:.2f}" if "time" in wb and "time" in cp else "n/a"
         over = f"{wb['time'] / lu['time']:.1f}" if "time" in wb and "time" in lu else "n/a"
-        print(f"{case:<11}{depth:>6}{wb.get('panels', n):>7} | {f(wb, 'time', '.3f'):>15}{f(wb, 'peak_mb', '.0f'):>7} | "
+        print(f"{case:<11}{depth:>6}{wb.get('panels', n):>7}{wb.get('planes', symmetry):>9} | {f(wb, 'time', '.3f'):>15}{f(wb, 'peak_mb', '.0f'):>7} | "
               f"{f(cp, 'time', '.3f'):>16}{f(cp, 'peak_mb', '.0f'):>7} | {ratio:>6} | {f(lu, 'time', '.3f'):>10}"
               f"{over:>6} | {f(wb, 'a33_err', '.2%'):>10}{f(cp, 'a33_err', '.2%'):>12}")
         if "error" in wb:
