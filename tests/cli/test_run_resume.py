@@ -31,19 +31,24 @@ formats = ["netcdf", "wamit"]
 
 @pytest.fixture
 def solve_calls(monkeypatch):
-    """Record the frequencies of every call of the solver; ``interrupt_at`` makes that call raise
-    KeyboardInterrupt (as Ctrl-C would)."""
+    """Record the frequencies of every call of the solver; ``interrupt_after`` = n raises
+    KeyboardInterrupt (as Ctrl-C would) once n frequencies are solved and reported."""
     pytest.importorskip("wavebody.bem.wave_matrices")
     from wavebody.bem import solver
 
     real = solver.solve
     calls: list[list[float]] = []
-    state = {"interrupt_at": None}
+    state = {"interrupt_after": None}
 
     def recording(mesh, **kwargs):
-        if state["interrupt_at"] == len(calls):
-            raise KeyboardInterrupt
         calls.append(np.asarray(kwargs["omega"]).tolist())
+        report = kwargs.get("on_frequency")
+        if state["interrupt_after"] is not None and report is not None:
+            def interrupting(i, results):
+                report(i, results)
+                if i + 1 == state["interrupt_after"]:
+                    raise KeyboardInterrupt
+            kwargs["on_frequency"] = interrupting
         return real(mesh, **kwargs)
 
     monkeypatch.setattr(solver, "solve", recording)
@@ -62,12 +67,12 @@ def test_interrupted_run_resumes_and_equals_an_uninterrupted_one(tmp_path, solve
     assert main(["run", str(write(whole / "case.toml")), "-q"]) == 0
     reference = read_results(whole / "out" / "results.nc")
     assert not (whole / "out" / "results.partial").exists()
-    assert len(solve_calls.calls) == 2  # 6 frequencies: two parts of 3
+    assert len(solve_calls.calls) == 1  # in this process: the whole sweep in one call
 
-    # interrupted while solving the second part: the first is kept
+    # interrupted after the third frequency: those three are kept
     case = write(tmp_path / "case.toml")
     solve_calls.calls.clear()
-    solve_calls.state["interrupt_at"] = 1
+    solve_calls.state["interrupt_after"] = 3
     assert main(["run", str(case), "-q"]) == 130
     err = capsys.readouterr().err
     store = tmp_path / "out" / "results.partial"
@@ -77,7 +82,7 @@ def test_interrupted_run_resumes_and_equals_an_uninterrupted_one(tmp_path, solve
     assert not (tmp_path / "out" / "results.nc").exists()
 
     # without --resume the kept frequencies are not thrown away
-    solve_calls.state["interrupt_at"] = None
+    solve_calls.state["interrupt_after"] = None
     assert main(["run", str(case), "-q"]) == 2
     err = capsys.readouterr().err
     assert err.strip() == (f"wavebody: error: {store} holds 3 solved frequencies of an unfinished run of this case: "

@@ -18,7 +18,7 @@ Zero and infinite frequency are the limits phi_z = 0 and phi = 0 on z = 0 (added
 from __future__ import annotations
 
 import logging
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -74,18 +74,22 @@ class _Block:
     integrated once at construction; :meth:`matrices` adds the wave part of one frequency.
     """
 
-    def __init__(self, field: PanelArrays, src: PanelArrays, want_d: bool, water_depth: float, rankine=None):
+    def __init__(self, field: PanelArrays, src: PanelArrays, want_d: bool, water_depth: float, rankine=None,
+                 keep_parts: bool = False):
         from wavebody.bem.wave_matrices import wave_influence
 
         self._wave = wave_influence
         self.field, self.src, self.want_d = field, src, want_d
         self.finite = bool(np.isfinite(water_depth))
+        self.parts = None  # (S0, S1, X0, X1): the source and its free-surface image, if kept
         args = (field.centers, field.normals, src.centers, src.normals, src.corners, src.radii, src.qpoints,
                 src.qweights)
         if rankine is None:
             s_a, x_a = rankine_influence(*args, False, 0.0, want_d)
             s_b, x_b = rankine_influence(*args, True, 0.0, want_d)
             rankine = (s_a + s_b, x_a + x_b)
+            if keep_parts:
+                self.parts = (s_a, s_b, x_a, x_b)
         s_r, x_r = rankine
         if self.finite:
             s_c, x_c = rankine_influence(*args, True, -float(water_depth), want_d)
@@ -108,7 +112,7 @@ class _SymmetricBlock:
     """
 
     def __init__(self, field: PanelArrays, src: PanelArrays, planes: tuple[str, ...], want_d: bool,
-                 water_depth: float):
+                 water_depth: float, keep_parts: bool = False):
         import dataclasses
 
         from wavebody.bem.symmetry import characters, group, mirrored_points
@@ -118,7 +122,17 @@ class _SymmetricBlock:
         for sign in group(planes):
             mirrored = dataclasses.replace(field, centers=mirrored_points(field.centers, sign),
                                            normals=mirrored_points(field.normals, sign))
-            self.blocks.append(_Block(mirrored, src, want_d, water_depth))
+            self.blocks.append(_Block(mirrored, src, want_d, water_depth, keep_parts=keep_parts))
+
+    def limit_matrices(self, sign: float) -> list[tuple[np.ndarray, np.ndarray]]:
+        """[(S_chi, X_chi)] of the zero (``sign`` = 1) or infinite (-1) frequency limit, as the
+        full system uses them: -(R0 + sign R1) / 4 pi."""
+        out = []
+        for row in self.table:
+            s = sum(c * (b.parts[0] + sign * b.parts[1]) for c, b in zip(row, self.blocks))
+            x = sum(c * (b.parts[2] + sign * b.parts[3]) for c, b in zip(row, self.blocks))
+            out.append((-s / (4 * np.pi), -x / (4 * np.pi)))
+        return out
 
     def matrices(self, k: float, tab, ftab) -> list[tuple[np.ndarray, np.ndarray]]:
         """[(S_chi, X_chi)] for every character chi, at the quadrature wavenumber ``k``."""
@@ -221,7 +235,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
           dofs: Sequence[str] = DOF_NAMES, formulation: str = "direct", irregular_frequency_removal: bool = True,
           lid: Mesh | None = None, progress: bool = False, diagnostics: bool = True,
           check: bool = True, kochin_theta: Sequence[float] | None = None,
-          symmetry: str | Sequence[str] = "auto") -> RawResults:
+          symmetry: str | Sequence[str] = "auto",
+          on_frequency: Callable[[int, Callable[[], RawResults]], None] | None = None) -> RawResults:
     """Added mass, damping and excitation of a rigid body for a sweep of frequencies.
 
     Parameters
@@ -263,8 +278,11 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         Vertical symmetry planes to exploit (y = 0 and x = 0): detected from the panels by
         default. The mesh is then rebuilt from its half or quarter (block order, see
         :mod:`wavebody.bem.symmetry`), and each frequency solves 2 or 4 independent systems of
-        N/2 or N/4 unknowns; the results equal those of the full system to rounding. Zero and
-        infinite frequencies are solved without.
+        N/2 or N/4 unknowns; the results equal those of the full system to rounding.
+    on_frequency : callable, optional
+        Called as ``on_frequency(i, results)`` as soon as frequency ``i`` is solved, ``results``
+        a function without arguments that returns the :class:`RawResults` so far (the entries
+        of frequencies not yet solved are NaN): a sweep runner keeps each frequency this way.
     kochin_theta : sequence of float, optional
         Directions (rad) of the Kochin functions; by default the uniform grid of
         :func:`wavebody.post.kochin.kochin_angles` that resolves the largest wavenumber of
@@ -310,9 +328,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     if check:
         preflight(mesh, omega=omegas, water_depth=water_depth)
     planes = resolve_planes(mesh, symmetry)
-    if planes and (np.any(omegas == 0.0) or np.any(np.isinf(omegas))):
-        log.info("zero or infinite frequency in the sweep: solved without the symmetry planes")
-        planes = ()
+    limits = bool(np.any(omegas == 0.0) or np.any(np.isinf(omegas)))
     if planes:
         mesh = symmetrized(mesh, planes)  # block order [H, g H, ...]
     p = PanelArrays.from_mesh(mesh)
@@ -321,7 +337,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     s0 = None
     if planes:
         half = PanelArrays.from_mesh(half_mesh(mesh, planes))
-        hull = _SymmetricBlock(half, half, planes, want_d, water_depth)
+        hull = _SymmetricBlock(half, half, planes, want_d, water_depth, keep_parts=limits)
     else:
         s0, s1, x0, x1 = rankine_matrices(p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights, want_d)
         hull = _Block(p, p, want_d, water_depth, rankine=(s0 + s1, x0 + x1))
@@ -381,6 +397,21 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     far_field = np.full((nw, nd, nd), np.nan)
     newman = np.full((nw, nd), np.nan)
 
+    def pack() -> RawResults:
+        return RawResults(
+            omega=omegas, wave_direction=betas, dofs=dofs, added_mass=added, radiation_damping=damping,
+            froude_krylov_force=fk, diffraction_force=diff, haskind_excitation_force=hask, rho=float(rho),
+            g=float(g), water_depth=float(water_depth), rotation_center=np.asarray(rotation_center, float),
+            nb_panels=p.n, settings={"formulation": formulation, "green_function": "finite_depth" if finite else "deep_water",
+                                     "lid_panels": 0 if lid_panels is None else lid_panels.n,
+                                     "lid_from_wavenumber": float(k_lid) if lid_panels is not None else -1.0,
+                                     "lid_used": lid_used.astype(int).tolist(), "diagnostics": bool(diagnostics),
+                                     "symmetry": list(planes)},
+            body_size=size, panel_size=float(2.0 * p.radii.max()), kochin_theta=theta, kochin_radiation=kochin_rad if diagnostics else None,
+            kochin_diffraction=kochin_dif if diagnostics else None, far_field_damping=far_field if diagnostics else None,
+            newman_damping=newman if diagnostics else None, irregular_wavenumbers=irregular, lid_used=lid_used,
+        )
+
     iterator = range(nw)
     if progress:
         from tqdm.auto import tqdm
@@ -391,10 +422,16 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         label = f"omega = {w:.6g} rad/s"
         if w == 0.0 or np.isinf(w):
             sign = 1.0 if w == 0.0 else -1.0
-            s = -(s0 + sign * s1) / (4 * np.pi)
-            x = -(x0 + sign * x1) / (4 * np.pi)
-            phi = _potentials(formulation, s, x, nrm, label)
+            if planes:
+                phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label),
+                                   hull.limit_matrices(sign), nrm, planes)
+            else:
+                s = -(s0 + sign * s1) / (4 * np.pi)
+                x = -(x0 + sign * x1) / (4 * np.pi)
+                phi = _potentials(formulation, s, x, nrm, label)
             added[iw] = -rho * (weighted.T @ phi)
+            if on_frequency is not None:
+                on_frequency(iw, pack)
             continue
         big_k = w * w / g
         k = float(wavenumber(w, water_depth, g))
@@ -435,17 +472,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             newman[iw] = newman_damping(fk_all[nb:] + d_all[nb:], omega=w, k=k, water_depth=water_depth, rho=rho,
                                         g=g)
         log.debug("solved %s", label)
+        if on_frequency is not None:
+            on_frequency(iw, pack)
 
-    return RawResults(
-        omega=omegas, wave_direction=betas, dofs=dofs, added_mass=added, radiation_damping=damping,
-        froude_krylov_force=fk, diffraction_force=diff, haskind_excitation_force=hask, rho=float(rho),
-        g=float(g), water_depth=float(water_depth), rotation_center=np.asarray(rotation_center, float),
-        nb_panels=p.n, settings={"formulation": formulation, "green_function": "finite_depth" if finite else "deep_water",
-                                 "lid_panels": 0 if lid_panels is None else lid_panels.n,
-                                 "lid_from_wavenumber": float(k_lid) if lid_panels is not None else -1.0,
-                                 "lid_used": lid_used.astype(int).tolist(), "diagnostics": bool(diagnostics),
-                                 "symmetry": list(planes)},
-        body_size=size, panel_size=float(2.0 * p.radii.max()), kochin_theta=theta, kochin_radiation=kochin_rad if diagnostics else None,
-        kochin_diffraction=kochin_dif if diagnostics else None, far_field_damping=far_field if diagnostics else None,
-        newman_damping=newman if diagnostics else None, irregular_wavenumbers=irregular, lid_used=lid_used,
-    )
+    return pack()

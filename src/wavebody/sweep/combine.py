@@ -41,7 +41,7 @@ from wavebody.mesh.mesh import Mesh
 from wavebody.post.kochin import kochin_angles
 from wavebody.waves.dispersion import wavenumber
 
-__all__ = ["PER_FREQUENCY", "SHARED", "frequency_parts", "concatenate", "sweep_kochin_angles"]
+__all__ = ["PER_FREQUENCY", "SHARED", "frequency_part", "frequency_parts", "concatenate", "sweep_kochin_angles"]
 
 #: Fields of :class:`RawResults` with a leading frequency axis (None allowed for the optional ones).
 PER_FREQUENCY: tuple[str, ...] = (
@@ -87,25 +87,27 @@ def sweep_kochin_angles(mesh: Mesh, omega: Sequence[float], *, water_depth: floa
     return kochin_angles(k_max, radius)
 
 
+def frequency_part(raw: RawResults, i: int) -> RawResults:
+    """The results of frequency ``i`` of ``raw`` alone (frequency-independent fields kept)."""
+    changes = {}
+    for name in PER_FREQUENCY:
+        value = getattr(raw, name)
+        changes[name] = None if value is None else np.asarray(value)[i:i + 1].copy()
+    settings = dict(raw.settings)
+    for key in _PER_FREQUENCY_SETTINGS:
+        if key in settings:
+            settings[key] = list(settings[key])[i:i + 1]
+    changes["settings"] = settings
+    return dataclasses.replace(raw, **changes)
+
+
 def frequency_parts(raw: RawResults) -> list[RawResults]:
     """One :class:`RawResults` per frequency of ``raw``, in its order.
 
     Each part keeps the frequency-independent fields and settings of ``raw``; the per-frequency
     settings (``lid_used``) are cut to the one frequency.
     """
-    parts = []
-    for i in range(len(raw.omega)):
-        changes = {}
-        for name in PER_FREQUENCY:
-            value = getattr(raw, name)
-            changes[name] = None if value is None else np.asarray(value)[i:i + 1].copy()
-        settings = dict(raw.settings)
-        for key in _PER_FREQUENCY_SETTINGS:
-            if key in settings:
-                settings[key] = list(settings[key])[i:i + 1]
-        changes["settings"] = settings
-        parts.append(dataclasses.replace(raw, **changes))
-    return parts
+    return [frequency_part(raw, i) for i in range(len(raw.omega))]
 
 
 def _same(a, b) -> bool:

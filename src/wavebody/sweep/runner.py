@@ -21,6 +21,7 @@ Example
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import logging
 import math
 import multiprocessing
@@ -133,10 +134,14 @@ def _thread_environment(threads: int) -> Iterator[None]:
                 os.environ[name] = value
 
 
-def _in_process(mesh: Mesh, parts: Sequence[_Part]) -> Iterator[tuple[_Part, Any]]:
+def _in_process(mesh: Mesh, parts: Sequence[_Part], keep=None) -> Iterator[tuple[_Part, Any]]:
+    """Solve the parts here; ``keep(part, i, results)`` is told of each frequency as it is solved."""
     for part in parts:
+        kwargs = part.kwargs
+        if keep is not None:
+            kwargs = {**kwargs, "on_frequency": lambda i, results, part=part: keep(part, i, results)}
         try:
-            result = solve_part(mesh, part.kwargs)
+            result = solve_part(mesh, kwargs)
         except WavebodyError as exc:
             result = exc
         yield part, result
@@ -174,7 +179,7 @@ def _describe(omegas: np.ndarray, failures: Sequence[tuple[_Part, BaseException]
 
 
 def run_sweep(mesh: Mesh, solve_kwargs: Mapping[str, Any], *, store: FrequencyStore | None = None,
-              scheduler: str | None = None, processes: int | None = None, largest_part: int = LARGEST_PART,
+              scheduler: str | None = None, processes: int | None = None, largest_part: int | None = None,
               progress: bool = False) -> RawResults:
     """Solve a sweep part by part, keeping each frequency's results as soon as they exist.
 
@@ -193,8 +198,10 @@ def run_sweep(mesh: Mesh, solve_kwargs: Mapping[str, Any], *, store: FrequencySt
     processes : int, optional
         Without ``scheduler``: the number of local processes (> 1 starts them, each with
         cores / processes numba and BLAS threads); by default the sweep runs in this process.
-    largest_part : int
-        Most frequencies per call of the solver (>= 1).
+    largest_part : int, optional
+        Most frequencies per call of the solver (>= 1). By default the whole sweep in one call
+        when it runs in this process (each frequency is still kept as soon as it is solved), and
+        :data:`LARGEST_PART` on processes or a cluster.
     progress : bool
         Show a progress bar over the solved frequencies (tqdm, on stderr).
 
@@ -245,6 +252,25 @@ def _solve_missing(mesh, kwargs, omegas, missing, done, *, store, scheduler, pro
     else:
         workers = max(1, int(processes or 1))
     n = omegas.size
+    serial = client is None and workers == 1
+    if largest_part is None:
+        largest_part = len(missing) if serial else LARGEST_PART
+    saved: set[int] = set()
+    bar_holder: list = []
+
+    def keep(part: _Part, i: int, results) -> None:
+        """Keep frequency i of a part the moment the solver has it."""
+        from wavebody.sweep.combine import frequency_part
+
+        index = part.indices[i]
+        piece = frequency_part(results(), i)
+        if store is not None:
+            store.save(index, piece)
+        done[index] = piece
+        saved.add(index)
+        if bar_holder:
+            bar_holder[0].update(1)
+
     try:
         chunks = plan_parts(missing, workers, largest_part)
         whole = len(chunks) == 1 and len(missing) == n
@@ -270,20 +296,25 @@ def _solve_missing(mesh, kwargs, omegas, missing, done, *, store, scheduler, pro
         elif workers > 1:
             results = _on_processes(mesh, parts, workers)
         else:
-            results = _in_process(mesh, parts)
+            results = _in_process(mesh, parts, keep)
         failures: list[tuple[_Part, BaseException]] = []
         bar = tqdm(total=n, initial=n - len(missing), desc="frequencies", unit="freq",
                    disable=not progress or inner_bar)
+        bar_holder.append(bar)
         try:
             for part, result in results:
                 if isinstance(result, BaseException):
-                    failures.append((part, result))
+                    lost = tuple(i for i in part.indices if i not in saved)
+                    if lost:
+                        failures.append((dataclasses.replace(part, indices=lost), result))
                     continue
-                for index, piece in zip(part.indices, frequency_parts(result)):
+                fresh = [(index, piece) for index, piece in zip(part.indices, frequency_parts(result))
+                         if index not in saved]
+                for index, piece in fresh:
                     if store is not None:
                         store.save(index, piece)
                     done[index] = piece
-                bar.update(len(part.indices))
+                bar.update(len(fresh))
         finally:
             bar.close()
             if hasattr(results, "close"):

@@ -45,7 +45,9 @@ def _compare(mesh, planes, **kwargs):
     assert sym.settings["symmetry"] == list(planes)
     np.testing.assert_array_equal(sym.lid_used, full.lid_used)
     for name in NAMES:
-        a, b = getattr(full, name), getattr(sym, name)
+        a, b = np.asarray(getattr(full, name)), np.asarray(getattr(sym, name))
+        np.testing.assert_array_equal(np.isnan(a), np.isnan(b))  # NaN at omega = 0 and inf
+        a, b = np.nan_to_num(a), np.nan_to_num(b)
         scale = np.max(np.abs(a))
         assert np.max(np.abs(a - b)) <= 1e-9 * scale, (name, np.max(np.abs(a - b)) / scale)
     return sym
@@ -70,7 +72,7 @@ def test_one_plane_sphere_with_triangles():
              wave_direction=[0.0, 1.2])
 
 
-def test_symmetry_none_and_zero_frequency_fall_back_to_the_full_system():
+def test_zero_and_infinite_frequency_limits():
     mesh = box((3.0, 2.0, 1.0), panels=400)
     assert solve(mesh, omega=[1.0], symmetry="none", check=False).settings["symmetry"] == []
-    assert solve(mesh, omega=[0.0, 1.0], check=False).settings["symmetry"] == []
+    _compare(mesh, ("xz", "yz"), omega=[0.0, 1.0, np.inf], rotation_center=(0.1, 0.0, 0.0))
