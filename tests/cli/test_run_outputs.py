@@ -113,8 +113,9 @@ def test_plots_are_drawn_into_the_plots_folder(tmp_path, monkeypatch, capsys):
     assert main(["run", str(write_case(tmp_path, formats='["netcdf"]'))]) == 0
     out = capsys.readouterr().out
     plots = tmp_path / "out" / "plots"
-    expected = ["mesh.png", "added_mass_damping.png", "coupling.png", "rao_surge.png", "rao_heave.png",
-                "rao_pitch.png"]
+    expected = ["mesh.png", "added_mass_damping_omega.png", "added_mass_damping_nu.png",
+                "excitation_surge.png", "excitation_heave.png", "excitation_pitch.png",
+                "rao_surge.png", "rao_heave.png", "rao_pitch.png"]
     for name in expected:
         assert (plots / name).stat().st_size > 10_000, name
         assert str(plots / name) in out

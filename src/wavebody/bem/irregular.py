@@ -110,25 +110,53 @@ def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: flo
     # the sea-bed image closes the interior region only for a hull standing on the bed
     if not (np.isfinite(water_depth) and hull.vertices[:, 2].min() <= -water_depth * (1.0 - 1e-6)):
         water_depth = np.inf
-    lid_normals = np.tile([0.0, 0.0, 1.0], (lid.nb_faces, 1))
     if np.any(lid.normals[:, 2] < 0):  # orient the lid up (outward of the interior region)
         lid = lid.flipped() if np.all(lid.normals[:, 2] < 0) else lid
+    # symmetry planes shared by hull and lid split the problem into independent ones (one per
+    # parity about each plane), whose eigenvalues together are those of the whole
+    from wavebody.bem.symmetry import characters, detect_planes, group, half_mesh, mirrored_points, symmetrized
+
+    planes = detect_planes(hull)
+    if planes and not detect_planes(symmetrized(lid, planes)) == planes:
+        planes = ()
+    if planes:
+        hull, lid = half_mesh(hull, planes), half_mesh(symmetrized(lid, planes), planes)
+        hull_sources = None
+    lid_normals = np.tile([0.0, 0.0, 1.0], (lid.nb_faces, 1))
     hull_normals = -hull.normals  # outward normal of the interior region
+    signs = group(planes)
+    table = characters(planes)
+
+    def blocks(points, normals, src, want_d=False):
+        """Per character: sum_g chi(g) (S, D) of ``src`` at the mirrored points g x."""
+        per_image = [_influence(mirrored_points(points, g), mirrored_points(normals, g), src, water_depth)
+                     for g in signs]
+        return [(sum(c * m[0] for c, m in zip(row, per_image)), sum(c * m[1] for c, m in zip(row, per_image)))
+                for row in table]
+
     # rows: hull collocation points; columns: hull panels (with normals reversed) or lid panels
     if hull_sources is not None and not np.isfinite(water_depth):
-        s_ss = hull_sources
+        ss = [(hull_sources, None)]
     else:
-        s_ss, _ = _influence(hull.centers, hull_normals, hull, water_depth)
-    s_sl, d_sl = _influence(hull.centers, hull_normals, lid, water_depth)
-    s_ls, _ = _influence(lid.centers, lid_normals, hull, water_depth)
-    s_ll, d_ll = _influence(lid.centers, lid_normals, lid, water_depth)
-    # d_sl is the derivative along the lid panels' own normals (+z after the orientation above)
-    lu = scipy.linalg.lu_factor(s_ss, check_finite=False)
-    t_d = scipy.linalg.lu_solve(lu, d_sl, check_finite=False)
-    t_s = scipy.linalg.lu_solve(lu, s_sl, check_finite=False)
-    p = 2.0 * np.pi * np.eye(lid.nb_faces) + d_ll - s_ls @ t_d
-    q = s_ll - s_ls @ t_s
-    values = scipy.linalg.eigvals(p, q, check_finite=False)
+        ss = blocks(hull.centers, hull_normals, hull)
+    sl = blocks(hull.centers, hull_normals, lid)
+    ls = blocks(lid.centers, lid_normals, hull)
+    ll = blocks(lid.centers, lid_normals, lid)
+    found = []
+    for (s_ss, _), (s_sl, d_sl), (s_ls, _), (s_ll, d_ll) in zip(ss, sl, ls, ll):
+        # d_sl is the derivative along the lid panels' own normals (+z after the orientation above)
+        lu = scipy.linalg.lu_factor(s_ss, check_finite=False)
+        t_d = scipy.linalg.lu_solve(lu, d_sl, check_finite=False)
+        t_s = scipy.linalg.lu_solve(lu, s_sl, check_finite=False)
+        p = 2.0 * np.pi * np.eye(lid.nb_faces) + d_ll - s_ls @ t_d
+        q = s_ll - s_ls @ t_s
+        # q (a single-layer operator on the lid, reduced by the hull) is well conditioned: a
+        # standard eigenproblem of q^-1 p costs a third of the generalized (QZ) one
+        try:
+            found.append(scipy.linalg.eigvals(scipy.linalg.solve(q, p, check_finite=False), check_finite=False))
+        except (np.linalg.LinAlgError, ValueError):
+            found.append(scipy.linalg.eigvals(p, q, check_finite=False))
+    values = np.concatenate(found)
     values = values[np.isfinite(values)]
     real = values.real[(np.abs(values.imag) <= 1e-3 * np.abs(values)) & (values.real > 0)]
     size = float(np.sqrt(np.mean(lid.areas)))

@@ -335,14 +335,19 @@ def _write_wamit(ds, stem: Path, case: Case, motion_note: str | None) -> tuple[l
 
 
 def _write_plots(ds, mesh: Mesh, folder: Path, prefix: str) -> tuple[list[Path], str | None]:
-    """PNG plots of a run: the mesh, the added mass and damping, the RAOs; with a note when
-    matplotlib is missing."""
+    """PNG plots of a run, with a note when matplotlib is missing: the mesh; the added mass and
+    damping against omega (SI units) and against nu (Garrison's dimensionless form); per DOF, the
+    excitation and the RAO against omega (nu on top), one curve per heading where they are not
+    negligible; flagged frequencies shaded."""
     try:
         import matplotlib  # noqa: F401
     except ImportError:
         return [], "Plots not drawn: matplotlib is not installed (pip install 'wavebody[plots]')."
+    from wavebody.plots.coefficients import plot_added_mass_damping, significant_entries
+    from wavebody.plots.common import save_figure, significant_headings
+    from wavebody.plots.excitation import plot_excitation
     from wavebody.plots.mesh import plot_mesh
-    from wavebody.plots.rao import plot_coefficients_vs_nu, plot_rao_vs_nu
+    from wavebody.plots.rao import plot_rao
 
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -352,22 +357,24 @@ def _write_plots(ds, mesh: Mesh, folder: Path, prefix: str) -> tuple[list[Path],
         mesh, p, normals=True, title=f"{mesh.name}: {mesh.nb_faces} panels below the free surface"))]
     regular = np.isfinite(ds["omega"].values) & (ds["omega"].values > 0)
     if not regular.any():
-        return written, "No coefficient or RAO plots: no frequency between 0 and inf."
-    diagonal, coupling = _plotted_pairs(ds, regular)
-    for name, pairs in (("added_mass_damping", diagonal), ("coupling", coupling)):
-        if pairs:
-            written.append(_png(folder / f"{prefix}{name}.png",
-                                lambda p, pairs=pairs: plot_coefficients_vs_nu(ds, p, pairs=pairs)))
-    if "rao" in ds:
-        for dof, headings in _plotted_raos(ds, regular).items():
-            runs = {}
-            for i in headings:
-                run = ds.isel(wave_direction=[i])
-                # the flagged frequencies are the same for every heading: shade them once
-                runs[f"heading {np.degrees(float(ds['wave_direction'].values[i])):g} deg"] = (
-                    run if not runs else run.drop_vars("validity_flag", errors="ignore"))
-            written.append(_png(folder / f"{prefix}rao_{dof.lower()}.png",
-                                lambda p, dof=dof, runs=runs: plot_rao_vs_nu(runs, dof, p)))
+        return written, "No coefficient, excitation or RAO plots: no frequency between 0 and inf."
+    entries = significant_entries(ds, rtol=PLOT_RELATIVE_FLOOR)
+    if entries:
+        for name, x, nondim in (("added_mass_damping_omega", "omega", False), ("added_mass_damping_nu", "nu", True)):
+            if x not in ds.variables:
+                continue
+            written.append(_png(folder / f"{prefix}{name}.png", lambda p, x=x, nondim=nondim: save_figure(
+                plot_added_mass_damping(ds, x=x, dimensionless=nondim, entries=entries), p)))
+    betas = ds["wave_direction"].values
+    for variable, stem, draw in (("excitation_force", "excitation", plot_excitation), ("rao", "rao", plot_rao)):
+        if variable not in ds:
+            continue
+        for dof in (str(d) for d in ds["radiating_dof"].values):
+            headings = significant_headings(ds, variable, dof, rtol=PLOT_RELATIVE_FLOOR)
+            if headings:
+                written.append(_png(folder / f"{prefix}{stem}_{dof.lower()}.png",
+                                    lambda p, draw=draw, dof=dof, h=[float(betas[i]) for i in headings]: save_figure(
+                                        draw(ds, dof, headings=h, rtol=PLOT_RELATIVE_FLOOR), p)))
     return written, None
 
 
@@ -384,42 +391,6 @@ def _png(path: Path, draw) -> Path:
             pass
         raise
     return path
-
-
-def _plotted_pairs(ds, regular) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
-    """(i, j) DOF pairs, i <= j, whose dimensionless added mass or damping is not negligible:
-    the diagonal ones and the couplings."""
-    from wavebody.dataset.dimensionless import dimensionless
-
-    nd = dimensionless(ds)
-    dofs = [str(d) for d in ds["radiating_dof"].values]
-    m = np.abs(np.nan_to_num(nd["M"].transpose("omega", "influenced_dof", "radiating_dof").values[regular]))
-    n = np.abs(np.nan_to_num(nd["N"].transpose("omega", "influenced_dof", "radiating_dof").values[regular]))
-    m_floor = PLOT_RELATIVE_FLOOR * float(m.max()) if m.size else 0.0
-    n_floor = PLOT_RELATIVE_FLOOR * float(n.max()) if n.size else 0.0
-    diagonal, coupling = [], []
-    for a in range(len(dofs)):
-        for b in range(a, len(dofs)):
-            if m[:, a, b].max() > m_floor or n[:, a, b].max() > n_floor:
-                (diagonal if a == b else coupling).append((dofs[a], dofs[b]))
-    return diagonal, coupling
-
-
-def _plotted_raos(ds, regular) -> dict[str, list[int]]:
-    """For each DOF whose response (|xi| / A, |xi| a / A for rotations) is not negligible, the
-    headings (indices) where it is not (elsewhere its phase is noise)."""
-    a = float(ds.attrs.get("length_scale", 1.0))
-    rao = ds["rao"].transpose("omega", "wave_direction", "radiating_dof")
-    amp = np.abs(np.nan_to_num(rao.values[regular]))
-    dofs = [str(d) for d in rao["radiating_dof"].values]
-    amp = amp * np.array([a if d in ("Roll", "Pitch", "Yaw") else 1.0 for d in dofs])
-    floor = PLOT_RELATIVE_FLOOR * float(amp.max()) if amp.size else 0.0
-    out = {}
-    for k, dof in enumerate(dofs):
-        headings = [int(i) for i in np.flatnonzero(amp[:, :, k].max(axis=0) > floor)]
-        if headings:
-            out[dof] = headings
-    return out
 
 
 def _motion(mesh: Mesh, case: Case, raw):

@@ -70,7 +70,13 @@ def _inside(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
 def _clip_convex(cell: np.ndarray, poly: np.ndarray) -> np.ndarray:
     """Sutherland-Hodgman: the part of ``cell`` inside the counter-clockwise convex ``poly``."""
     out = cell
-    for a, b in zip(poly, np.roll(poly, -1, axis=0)):
+    starts, ends = poly, np.roll(poly, -1, axis=0)
+    edge = ends - starts
+    # only the edges whose inner half-plane does not contain the whole cell can cut it (the
+    # clipped polygon stays inside the cell), usually one to three of them
+    corner_side = (edge[:, None, 0] * (cell[None, :, 1] - starts[:, None, 1])
+                   - edge[:, None, 1] * (cell[None, :, 0] - starts[:, None, 0]))
+    for a, b in zip(starts[(corner_side < 0).any(axis=1)], ends[(corner_side < 0).any(axis=1)]):
         if len(out) == 0:
             break
         e = b - a

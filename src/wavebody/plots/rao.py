@@ -1,4 +1,12 @@
-"""Response amplitude and phase against Garrison's nu, after Garrison Part II, Figs. 2-3."""
+"""Response amplitude operators: per DOF and heading against omega (:func:`plot_rao`), and several
+runs against Garrison's nu (:func:`plot_rao_vs_nu`, after Garrison Part II, Figs. 2-3).
+
+Example
+-------
+>>> from wavebody.plots.rao import plot_rao
+>>> from wavebody.plots.common import save_figure
+>>> save_figure(plot_rao(ds, "Pitch"), "rao_pitch.png")     # doctest: +SKIP
+"""
 
 from __future__ import annotations
 
@@ -9,46 +17,49 @@ from typing import Mapping, Sequence
 import numpy as np
 import xarray as xr
 
+from wavebody.plots.common import (
+    PHASE_NOTE, RELATIVE_FLOOR, amplitude_phase_figure, curve_style, dof_number, heading_indices, heading_label,
+    is_rotation, new_figure, phase_axis, save_figure, shade_flagged, significant_headings, unwrapped_phase,
+)
+from wavebody.plots.common import flags as _flags
 
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def shade_flagged(ax, x: np.ndarray, flag: np.ndarray, *, label: bool = True) -> None:
-    """Shade the x-ranges of flagged frequencies (from midway to each neighbour) on ``ax``."""
-    x = np.asarray(x, dtype=float)
-    flag = np.asarray(flag, dtype=bool)
-    keep = np.isfinite(x)
-    x, flag = x[keep], flag[keep]
-    if not flag.any():
-        return
-    order = np.argsort(x)
-    x, flag = x[order], flag[order]
-    mids = np.concatenate([[x[0]], 0.5 * (x[1:] + x[:-1]), [x[-1]]])
-    first = True
-    for i in np.flatnonzero(flag):
-        lo, hi = mids[i], mids[i + 1]
-        if hi - lo <= 0:
-            lo, hi = x[i] - 0.01 * (x.max() - x.min() or 1.0), x[i] + 0.01 * (x.max() - x.min() or 1.0)
-        ax.axvspan(lo, hi, color="tab:red", alpha=0.15, lw=0,
-                   label="flagged by the validity checks" if (first and label) else None)
-        first = False
+__all__ = ["plot_rao", "plot_rao_vs_nu", "rao_vs_nu_figure", "plot_coefficients_vs_nu", "shade_flagged"]
 
 
-def _flags(ds: xr.Dataset) -> np.ndarray:
-    if "validity_flag" in ds:
-        return np.asarray(ds["validity_flag"].values, dtype=bool)
-    return np.zeros(ds.sizes["omega"], dtype=bool)
+def plot_rao(ds: xr.Dataset, dof: str, *, x: str = "omega", headings: Sequence[float] | None = None,
+             rtol: float = RELATIVE_FLOOR, title: str | None = None):
+    """|xi| / A (m/m for translations, rad/m for rotations) and phase (deg) of one DOF against omega or nu.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A results dataset with ``rao`` (omega, wave_direction, radiating_dof).
+    dof : str
+        A DOF name (``"Heave"``...); rotations are about the rotation centre.
+    x : {"omega", "nu"}
+        Abscissa (with nu graduated on top when it is omega).
+    headings : sequence of float, optional
+        Wave directions (rad; the nearest available); by default those where the response is
+        not negligible (:func:`~wavebody.plots.common.significant_headings`), or all.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Amplitude axes on top, phase axes below (arg xi, exp(-i omega t), relative to the incident
+        crest at the origin); one curve per heading; flagged frequencies shaded.
+    """
+    dof = str(dof)
+    picked = heading_indices(ds, headings, significant_headings(ds, "rao", dof, rtol=rtol))
+    unit = "rad/m" if is_rotation(dof) else "m/m"
+    ylabel = f"$|\\xi_{{{dof_number(dof)}}}| / A$ ({unit})"
+    return amplitude_phase_figure(ds, "rao", dof, x=x, headings=picked, ylabel=ylabel, rtol=rtol,
+                                  title=title or f"{dof} response amplitude operator (per metre of wave amplitude)")
 
 
-def plot_rao_vs_nu(datasets: Mapping[str, xr.Dataset], dof: str, path: str | os.PathLike[str], *,
-                   wave_direction: float = 0.0, title: str | None = None) -> Path:
-    """Plot |xi|/A (or |xi| a/A for rotations) and the phase of one DOF against nu for several runs.
+def rao_vs_nu_figure(datasets: Mapping[str, xr.Dataset], dof: str, *, wave_direction: float = 0.0,
+                     title: str | None = None):
+    """Garrison's X_j / eta (|xi| / A; |xi| a / A for rotations) and phase psi of one DOF against nu,
+    one curve per run.
 
     Parameters
     ----------
@@ -56,66 +67,66 @@ def plot_rao_vs_nu(datasets: Mapping[str, xr.Dataset], dof: str, path: str | os.
         For instance {"h/a = 10": ds10, "h/a = 1.5": ds15}.
     dof : str
         A DOF name (``"Heave"``, ``"Surge"``...).
-    path : path-like
-        PNG file to write.
     wave_direction : float
         Heading (rad) to plot, the nearest available.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The amplitude axes on top, the phase (degrees) below; the frequencies flagged in any run
+        shaded.
     """
-    plt = _pyplot()
-    fig, (ax_a, ax_p) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.0))
-    rot = dof in ("Roll", "Pitch", "Yaw")
-    for label, ds in datasets.items():
+    dof = str(dof)
+    rot = is_rotation(dof)
+    fig, axes = new_figure(2, 1, width=7.0, row_height=3.0)
+    ax_a, ax_p = axes[:, 0]
+    phases = []
+    for k, (label, ds) in enumerate(datasets.items()):
         a = float(ds.attrs.get("length_scale", 1.0))
-        r = ds["rao"].sel(radiating_dof=dof).sel(wave_direction=wave_direction, method="nearest")
-        nu = ds["nu"].values
-        keep = np.isfinite(nu) & (ds["omega"].values > 0)
-        amp = np.abs(r.values) * (a if rot else 1.0)
-        ax_a.plot(nu[keep], amp[keep], marker="o", ms=3, label=label)
-        ax_p.plot(nu[keep], np.degrees(np.angle(r.values))[keep], marker="o", ms=3, label=label)
-    for n_run, ds in enumerate(datasets.values()):
-        nu = ds["nu"].values
-        keep = np.isfinite(nu) & (ds["omega"].values > 0)
-        for ax in (ax_a, ax_p):
-            shade_flagged(ax, nu[keep], _flags(ds)[keep], label=(n_run == 0 and ax is ax_a))
-    sym = {"Surge": "X_1", "Sway": "X_2", "Heave": "X_3", "Roll": "X_4", "Pitch": "X_5", "Yaw": "X_6"}[dof]
-    ax_a.set_ylabel(f"${sym}/\\eta$" + ("  ($|\\xi| a / A$)" if rot else "  ($|\\xi| / A$)"))
-    ax_p.set_ylabel("phase $\\psi$ (degrees)")
+        r = ds["rao"].sel(radiating_dof=dof).sel(wave_direction=wave_direction, method="nearest").values
+        nu = np.asarray(ds["nu"].values, float)
+        keep = np.isfinite(nu) & (np.asarray(ds["omega"].values, float) > 0)
+        style = curve_style(k)
+        ax_a.plot(nu[keep], np.abs(r[keep]) * (a if rot else 1.0), label=label, **style)
+        phase = unwrapped_phase(np.degrees(np.angle(r[keep])))
+        phases.append(phase)
+        ax_p.plot(nu[keep], phase, label=label, **style)
+    labelled = False
+    for ds in datasets.values():
+        nu = np.asarray(ds["nu"].values, float)
+        keep = np.isfinite(nu) & (np.asarray(ds["omega"].values, float) > 0)
+        flag = _flags(ds)[keep]
+        shade_flagged(ax_a, nu[keep], flag, label=not labelled)
+        shade_flagged(ax_p, nu[keep], flag, label=False)
+        labelled = labelled or bool(flag.any())
+    n = dof_number(dof)
+    amplitude = rf"$|\xi_{n}|\, a / A$ (rad)" if rot else rf"$|\xi_{n}| / A$ (m/m)"
+    ax_a.set_ylabel(rf"$X_{n}/\eta$ = {amplitude}")
+    ax_p.set_ylabel(f"phase $\\psi_{n}$ (deg, unwrapped)")
     ax_p.set_xlabel(r"$\nu = \omega^2 a / g$")
-    ax_a.grid(True, alpha=0.3)
-    ax_p.grid(True, alpha=0.3)
-    ax_p.set_ylim(-180, 180)
-    ax_p.set_yticks([-180, -90, 0, 90, 180])
-    ax_a.legend()
-    ax_a.set_title(title or f"{dof} response (phase relative to the incident crest at the origin)")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
-
-
-def plot_coefficients_vs_nu(ds: xr.Dataset, path: str | os.PathLike[str], *, pairs: Sequence[tuple[str, str]]) -> Path:
-    """Garrison's dimensionless added mass M_ij and damping N_ij against nu, for the given DOF pairs."""
-    from wavebody.dataset.dimensionless import dimensionless
-
-    plt = _pyplot()
-    nd = dimensionless(ds)
-    fig, (ax_m, ax_n) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.0))
-    nu = nd["nu"].values
-    keep = np.isfinite(nu) & (ds["omega"].values > 0)
-    for i, j in pairs:
-        ax_m.plot(nu[keep], nd["M"].sel(influenced_dof=i, radiating_dof=j).values[keep], label=f"{i}-{j}")
-        ax_n.plot(nu[keep], nd["N"].sel(influenced_dof=i, radiating_dof=j).values[keep], label=f"{i}-{j}")
-    shade_flagged(ax_m, nu[keep], _flags(ds)[keep])
-    shade_flagged(ax_n, nu[keep], _flags(ds)[keep], label=False)
-    ax_m.set_ylabel(r"$M_{ij} = A_{ij} / \rho a^{3+p}$")
-    ax_n.set_ylabel(r"$N_{ij} = B_{ij} / \rho a^{3+p} \omega$")
-    ax_n.set_xlabel(r"$\nu = \omega^2 a / g$")
-    for ax in (ax_m, ax_n):
+    for ax in (ax_a, ax_p):
         ax.grid(True, alpha=0.3)
-        ax.legend()
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    ax_a.set_ylim(bottom=0.0)
+    phase_axis(ax_p, phases)
+    ax_a.legend(fontsize="small", framealpha=0.85)
+    fig.suptitle(title or f"{dof} response, {heading_label(wave_direction)}")
+    fig.supxlabel(PHASE_NOTE, fontsize="small", color="0.35")
+    return fig
+
+
+def plot_rao_vs_nu(datasets: Mapping[str, xr.Dataset], dof: str, path: str | os.PathLike[str], *,
+                   wave_direction: float = 0.0, title: str | None = None) -> Path:
+    """Draw :func:`rao_vs_nu_figure` and save it as a PNG file; returns the path."""
+    return save_figure(rao_vs_nu_figure(datasets, dof, wave_direction=wave_direction, title=title), path)
+
+
+def plot_coefficients_vs_nu(ds: xr.Dataset, path: str | os.PathLike[str], *,
+                            pairs: Sequence[tuple[str, str]] | None = None) -> Path:
+    """Garrison's dimensionless added mass M_ij and damping N_ij against nu, for the given DOF pairs
+    (by default every entry that is not negligible), saved as a PNG file; returns the path.
+
+    See :func:`wavebody.plots.coefficients.plot_added_mass_damping`.
+    """
+    from wavebody.plots.coefficients import plot_added_mass_damping
+
+    return save_figure(plot_added_mass_damping(ds, x="nu", dimensionless=True, entries=pairs), path)
