@@ -12,10 +12,11 @@ def test_quick_benchmark_prints_a_table():
                           capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
     lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("hemisphere")]
-    assert len(lines) == 1, proc.stdout
-    cells = [c.strip() for c in lines[0].split("|")]
-    wavebody_time = float(cells[1].split()[0])
-    assert wavebody_time > 0
+    assert len(lines) == 2, proc.stdout  # without and with the symmetry planes
+    assert "xz+yz" in lines[1]
     assert "failed" not in proc.stdout
-    # the accuracy column is measured: a33 error against Hulme at about 300 panels is a few percent
-    assert float(cells[-1].split()[0].rstrip("%")) < 5.0
+    for line in lines:
+        cells = [c.strip() for c in line.split("|")]
+        assert float(cells[1].split()[0]) > 0
+        # the accuracy column is measured: a33 error against Hulme at about 300 panels is a few percent
+        assert float(cells[-1].split()[0].rstrip("%")) < 5.0
