@@ -103,15 +103,10 @@ def _label(path: str | os.PathLike[str]) -> str:
     return os.fspath(path) if not isinstance(path, bytes) else os.fsdecode(path)
 
 
-def _read_lines(path: str | os.PathLike[str]) -> list[str]:
-    """The lines of a text file (without end-of-line characters), or a MeshReadError.
-
-    The bytes are decoded as UTF-8, or Latin-1 when they are not valid UTF-8 (the numeric parts of
-    mesh files are ASCII; a stray byte then shows up as a non-numeric token with its line).
-    """
-    label = _label(path)
+def read_mesh_bytes(path: str | os.PathLike[str], label: str) -> bytes:
+    """The bytes of a mesh file, or a MeshReadError naming ``label`` and what is wrong."""
     try:
-        data = Path(path).read_bytes()
+        return Path(path).read_bytes()
     except FileNotFoundError:
         raise MeshReadError(f"{label}: no such file") from None
     except IsADirectoryError:
@@ -122,6 +117,15 @@ def _read_lines(path: str | os.PathLike[str]) -> list[str]:
         raise MeshReadError(f"{label}: cannot be read ({exc.strerror or exc})") from None
     except ValueError as exc:  # e.g. an embedded NUL character in the path
         raise MeshReadError(f"{label!r}: not a valid file name ({exc})") from None
+
+
+def _read_lines(path: str | os.PathLike[str]) -> list[str]:
+    """The lines of a text file (without end-of-line characters), or a MeshReadError.
+
+    The bytes are decoded as UTF-8, or Latin-1 when they are not valid UTF-8 (the numeric parts of
+    mesh files are ASCII; a stray byte then shows up as a non-numeric token with its line).
+    """
+    data = read_mesh_bytes(path, _label(path))
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:
@@ -293,23 +297,25 @@ def _check_magnitude(mesh: Mesh, label: str, panel_lines: np.ndarray) -> None:
 
 
 # ---------------------------------------------------------------------------------------- writing
-def _atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and :func:`os.replace`.
+def atomic_replace(path: str | os.PathLike[str], write, *, suffix: str = ".tmp") -> None:
+    """Create ``path`` through a temporary file in the same folder and :func:`os.replace`.
 
-    Readers never see a half-written file, and a failed write leaves an existing file untouched.
-    The new file keeps the permissions of the file it replaces (0o644 for a new file).
+    ``write(tmp)`` writes the content to the temporary path ``tmp`` (a :class:`~pathlib.Path`
+    ending in ``suffix``). Readers never see a half-written file, a failed write leaves an existing
+    file untouched (the temporary file is removed), and the new file keeps the permissions of the
+    file it replaces (0o644 for a new file).
     """
     target = Path(path)
-    folder = target.parent
     try:
         mode = target.stat().st_mode & 0o7777
     except OSError:
         mode = 0o644
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix, dir=target.parent)
+    os.close(fd)
+    tmp = Path(name)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as handle:
-            handle.write(text)
-            handle.flush()
+        write(tmp)
+        with open(tmp, "rb+") as handle:
             os.fsync(handle.fileno())
         os.chmod(tmp, mode)
         os.replace(tmp, target)
@@ -319,6 +325,16 @@ def _atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
         except OSError:
             pass
         raise
+
+
+def _atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
+    """Write ``text`` (UTF-8, LF line ends) to ``path`` atomically (:func:`atomic_replace`)."""
+    atomic_replace(path, lambda tmp: tmp.write_text(text, encoding="utf-8", newline="\n"))
+
+
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically (:func:`atomic_replace`)."""
+    atomic_replace(path, lambda tmp: tmp.write_bytes(data))
 
 
 def _mesh_of(mesh: Mesh | MeshFile) -> Mesh:

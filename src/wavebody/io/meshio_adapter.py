@@ -15,7 +15,6 @@ corners).
 from __future__ import annotations
 
 import os
-import secrets
 import warnings
 from pathlib import Path
 from typing import Any
@@ -23,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from wavebody.errors import MeshError, MeshReadError, WavebodyWarning
-from wavebody.io.meshfile import COORDINATE_LIMIT, MeshFile, _label, _mesh_of
+from wavebody.io.meshfile import COORDINATE_LIMIT, MeshFile, _label, _mesh_of, atomic_replace
 from wavebody.mesh.mesh import Mesh
 
 __all__ = ["read", "write", "EXTENSIONS"]
@@ -354,25 +353,13 @@ def write(path: str | os.PathLike[str], mesh: Mesh | MeshFile, *, format: str | 
         cell_data = {"gmsh:physical": split, "gmsh:geometrical": split}
     data = meshio.Mesh(np.asarray(m.vertices, dtype=np.float64), cells, cell_data=cell_data)
     target = Path(label)
-    tmp = target.with_name(f".{target.name}.{secrets.token_hex(4)}.tmp{target.suffix}")
-    try:
-        mode = target.stat().st_mode & 0o7777
-    except OSError:
-        mode = 0o644
-    try:
+
+    def write(tmp: Path) -> None:
         try:
             meshio.write(str(tmp), data, file_format=fmt, **options)
-        except OSError:
-            raise
-        except (KeyboardInterrupt, MemoryError):
+        except (OSError, KeyboardInterrupt, MemoryError):
             raise
         except Exception as exc:  # meshio's WriteError, KeyError of unknown formats...
             raise MeshError(f"{label}: meshio cannot write the mesh as {fmt} ({type(exc).__name__}: {exc})") from exc
-        os.chmod(tmp, mode)
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+
+    atomic_replace(target, write, suffix=f".tmp{target.suffix}")

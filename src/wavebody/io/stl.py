@@ -35,7 +35,6 @@ quadrilateral panels are split into two triangles along one diagonal.
 from __future__ import annotations
 
 import os
-import tempfile
 import warnings
 from pathlib import Path
 
@@ -49,6 +48,8 @@ from wavebody.io.meshfile import (
     _NONFINITE,
     MeshFile,
     _atomic_write_text,
+    atomic_write_bytes,
+    read_mesh_bytes,
     _label,
     _mesh_of,
     _one_line,
@@ -66,18 +67,7 @@ _TEXT_CONTROLS = bytes(b for b in range(32) if b not in b"\t\n\r\f\v")
 
 # ============================================================================== reading
 def _read_bytes(path: str | os.PathLike[str], label: str) -> bytes:
-    try:
-        return Path(path).read_bytes()
-    except FileNotFoundError:
-        raise MeshReadError(f"{label}: no such file") from None
-    except IsADirectoryError:
-        raise MeshReadError(f"{label}: is a directory, not a mesh file") from None
-    except PermissionError:
-        raise MeshReadError(f"{label}: permission denied") from None
-    except OSError as exc:
-        raise MeshReadError(f"{label}: cannot be read ({exc.strerror or exc})") from None
-    except ValueError as exc:  # e.g. an embedded NUL character in the path
-        raise MeshReadError(f"{label!r}: not a valid file name ({exc})") from None
+    return read_mesh_bytes(path, label)
 
 
 def _is_ascii(data: bytes) -> bool:
@@ -384,30 +374,8 @@ def _unit_normals(corners: np.ndarray) -> np.ndarray:
 
 
 def _atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` through a temporary file in the same folder and :func:`os.replace`.
-
-    As :func:`wavebody.io.meshfile._atomic_write_text`, for bytes: a failed write leaves an
-    existing file untouched, and the new file keeps its permissions (0o644 for a new file).
-    """
-    target = Path(path)
-    try:
-        mode = target.stat().st_mode & 0o7777
-    except OSError:
-        mode = 0o644
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.chmod(tmp, mode)
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    """Write ``data`` atomically (:func:`wavebody.io.meshfile.atomic_write_bytes`)."""
+    atomic_write_bytes(path, data)
 
 
 def _binary_header(title: str) -> bytes:
