@@ -125,7 +125,11 @@ def _read_lines(path: str | os.PathLike[str]) -> list[str]:
     The bytes are decoded as UTF-8, or Latin-1 when they are not valid UTF-8 (the numeric parts of
     mesh files are ASCII; a stray byte then shows up as a non-numeric token with its line).
     """
-    data = read_mesh_bytes(path, _label(path))
+    return decode_lines(read_mesh_bytes(path, _label(path)))
+
+
+def decode_lines(data: bytes) -> list[str]:
+    """Lines (without end-of-line characters) of UTF-8 text, or Latin-1 when not valid UTF-8."""
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:

@@ -49,6 +49,7 @@ from wavebody.io.meshfile import (
     MeshFile,
     _atomic_write_text,
     atomic_write_bytes,
+    decode_lines,
     read_mesh_bytes,
     _label,
     _mesh_of,
@@ -115,13 +116,7 @@ def _read_binary(data: bytes, label: str) -> tuple[np.ndarray, np.ndarray, str]:
 
 
 def _decode(data: bytes) -> list[str]:
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError:
-        text = data.decode("latin-1")
-    if text.startswith("\ufeff"):
-        text = text[1:]
-    return [line.rstrip("\r") for line in text.split("\n")]
+    return decode_lines(data)
 
 
 class _Tokens:
