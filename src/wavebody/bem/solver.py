@@ -72,14 +72,18 @@ class _Block:
 
     The Rankine terms (source, free-surface image and, in finite depth, sea-bed image) are
     integrated once at construction; :meth:`matrices` adds the wave part of one frequency.
+    ``pair_symmetric`` says that the collocation points are the panel centroids of ``src`` under
+    an involutive horizontal isometry (the identity or a mirror), so that the wave kernel of the
+    pair (i, j) also serves the pair (j, i) (see :func:`wavebody.bem.wave_matrices.wave_influence`).
     """
 
     def __init__(self, field: PanelArrays, src: PanelArrays, want_d: bool, water_depth: float, rankine=None,
-                 keep_parts: bool = False):
+                 keep_parts: bool = False, pair_symmetric: bool = False):
         from wavebody.bem.wave_matrices import wave_influence
 
         self._wave = wave_influence
         self.field, self.src, self.want_d = field, src, want_d
+        self.pair_symmetric = bool(pair_symmetric)
         self.finite = bool(np.isfinite(water_depth))
         self.parts = None  # (S0, S1, X0, X1): the source and its free-surface image, if kept
         args = (field.centers, field.normals, src.centers, src.normals, src.corners, src.radii, src.qpoints,
@@ -101,7 +105,8 @@ class _Block:
         """(S, X) complex at the quadrature wavenumber ``k`` with the given kernel tables."""
         f, s = self.field, self.src
         return self._wave(k, f.centers, f.normals, s.centers, s.normals, s.areas, s.radii, s.corners, s.qpoints,
-                          s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab)
+                          s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab,
+                          self.pair_symmetric)
 
 
 class _SymmetricBlock:
@@ -122,7 +127,8 @@ class _SymmetricBlock:
         for sign in group(planes):
             mirrored = dataclasses.replace(field, centers=mirrored_points(field.centers, sign),
                                            normals=mirrored_points(field.normals, sign))
-            self.blocks.append(_Block(mirrored, src, want_d, water_depth, keep_parts=keep_parts))
+            self.blocks.append(_Block(mirrored, src, want_d, water_depth, keep_parts=keep_parts,
+                                      pair_symmetric=field is src))
 
     def limit_matrices(self, sign: float) -> list[tuple[np.ndarray, np.ndarray]]:
         """[(S_chi, X_chi)] of the zero (``sign`` = 1) or infinite (-1) frequency limit, as the
@@ -340,7 +346,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         hull = _SymmetricBlock(half, half, planes, want_d, water_depth, keep_parts=limits)
     else:
         s0, s1, x0, x1 = rankine_matrices(p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights, want_d)
-        hull = _Block(p, p, want_d, water_depth, rankine=(s0 + s1, x0 + x1))
+        hull = _Block(p, p, want_d, water_depth, rankine=(s0 + s1, x0 + x1), pair_symmetric=True)
     lid_panels = None
     if lid is not None and formulation != "direct":
         raise SolverError("irregular-frequency removal (a lid) is implemented for the direct formulation only")
@@ -369,7 +375,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         if not planes:
             blocks = {"SL": _Block(p, lid_panels, want_d, water_depth),
                       "LS": _Block(lid_panels, p, want_d, water_depth),
-                      "LL": _Block(lid_panels, lid_panels, want_d, water_depth)}
+                      "LL": _Block(lid_panels, lid_panels, want_d, water_depth, pair_symmetric=True)}
     t = load_deep_water_table()
     tab = (t.meta, t.lut, t.rings, t.coef)
     ftab_deep = placeholder_finite_depth_table()

@@ -73,7 +73,7 @@ def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want
 
 @njit(cache=True, parallel=True)
 def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
-                   x_rankine, want_d, finite, tab, ftab):
+                   x_rankine, want_d, finite, tab, ftab, pair_symmetric=False):
     """Full influence matrices at one frequency.
 
     Parameters
