@@ -33,11 +33,10 @@ def placeholder_finite_depth_table() -> tuple:
 
 
 @njit(cache=True, inline="always")
-def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want_d, finite, tab, ftab):
-    """Weighted wave-part bracket value and its normal derivative at one quadrature point."""
-    dx = xi - qx
-    dy = yi - qy
-    rh = np.sqrt(dx * dx + dy * dy)
+def _kernel(rh, zi, qz, k, finite, tab, ftab):
+    """Wave part of the bracket at horizontal distance ``rh`` between a field point at depth ``zi``
+    and a source point at ``qz``: (value, d/dR, d/dz, d/dzeta), the exactly integrated images
+    removed. Symmetric in (zi, qz): swapping them swaps the last two."""
     if finite:
         hh, h_r, h_z, h_zeta = finite_depth_term(rh, zi, qz, ftab[0], ftab[1], ftab[2], ftab[3], ftab[4], ftab[5],
                                                  ftab[6], ftab[7], ftab[8], ftab[9], ftab[10], ftab[11], ftab[12],
@@ -46,29 +45,120 @@ def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want
         dz2 = zi + qz + 2.0 * ftab[2]
         r2 = np.sqrt(rh * rh + dz2 * dz2)
         ir3 = 1.0 / (r2 * r2 * r2)
-        val = hh - 1.0 / r2
-        d_r = h_r + rh * ir3
-        if want_d:
-            d_v = h_zeta + dz2 * ir3
-        else:
-            d_v = h_z + dz2 * ir3
+        return hh - 1.0 / r2, h_r + rh * ir3, h_z + dz2 * ir3, h_zeta + dz2 * ir3
+    big_x = k * rh
+    big_y = -k * (zi + qz)
+    f, fx = wave_term(big_x, big_y, tab[0], tab[1], tab[2], tab[3])
+    r0 = np.sqrt(big_x * big_x + big_y * big_y)
+    d_v = 2.0 * k * k * (f + 1.0 / r0)  # d/dz = d/dzeta of F(X, -K(z + zeta))
+    return 2.0 * k * f + 0.0j, 2.0 * k * k * fx + 0.0j, d_v + 0.0j, d_v + 0.0j
+
+
+@njit(cache=True, inline="always")
+def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want_d, finite, tab, ftab):
+    """Weighted wave-part bracket value and its normal derivative at one quadrature point."""
+    dx = xi - qx
+    dy = yi - qy
+    rh = np.sqrt(dx * dx + dy * dy)
+    val, d_r, d_z, d_zeta = _kernel(rh, zi, qz, k, finite, tab, ftab)
+    return w * val, w * _normal_part(dx, dy, rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, want_d)
+
+
+@njit(cache=True, inline="always")
+def _normal_part(dx, dy, rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, want_d):
+    """d/dn_xi (direct, source normal n_j) or n_i . grad_x (source formulation) of the kernel
+    from its R, z, zeta derivatives; (dx, dy) = x - xi horizontally, rh its length."""
+    if want_d:
+        hor = -d_r * (njx * dx + njy * dy) / rh if rh > 0.0 else 0.0
+        return hor + njz * d_zeta
+    hor = d_r * (nix * dx + niy * dy) / rh if rh > 0.0 else 0.0
+    return hor + niz * d_z
+
+
+@njit(cache=True, inline="always")
+def _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d, finite,
+           tab, ftab):
+    """Wave parts (S, X) of the pair (field point i, panel j), by the rule the pair needs."""
+    gauss = np.array([0.5 - _G, 0.5 + _G])
+    xi = fpoints[i, 0]
+    yi = fpoints[i, 1]
+    zi = fpoints[i, 2]
+    nix = fnormals[i, 0]
+    niy = fnormals[i, 1]
+    niz = fnormals[i, 2]
+    cx = centers[j, 0]
+    cy = centers[j, 1]
+    cz = centers[j, 2]
+    d_img = np.sqrt((xi - cx) ** 2 + (yi - cy) ** 2 + (zi + cz) ** 2)
+    rj = radii[j]
+    ws = 0.0 + 0.0j
+    wx = 0.0 + 0.0j
+    njx = normals[j, 0]
+    njy = normals[j, 1]
+    njz = normals[j, 2]
+    if d_img < 3.0 * rj:
+        nsub = 4
+        for a in range(nsub):
+            for b in range(nsub):
+                for ga in range(2):
+                    for gb in range(2):
+                        u = (a + gauss[ga]) / nsub
+                        v = (b + gauss[gb]) / nsub
+                        c00 = (1 - u) * (1 - v)
+                        c10 = u * (1 - v)
+                        c11 = u * v
+                        c01 = (1 - u) * v
+                        qx = c00 * corners[j, 0, 0] + c10 * corners[j, 1, 0] + c11 * corners[j, 2, 0] + c01 * corners[j, 3, 0]
+                        qy = c00 * corners[j, 0, 1] + c10 * corners[j, 1, 1] + c11 * corners[j, 2, 1] + c01 * corners[j, 3, 1]
+                        qz = c00 * corners[j, 0, 2] + c10 * corners[j, 1, 2] + c11 * corners[j, 2, 2] + c01 * corners[j, 3, 2]
+                        dux = (1 - v) * (corners[j, 1, 0] - corners[j, 0, 0]) + v * (corners[j, 2, 0] - corners[j, 3, 0])
+                        duy = (1 - v) * (corners[j, 1, 1] - corners[j, 0, 1]) + v * (corners[j, 2, 1] - corners[j, 3, 1])
+                        duz = (1 - v) * (corners[j, 1, 2] - corners[j, 0, 2]) + v * (corners[j, 2, 2] - corners[j, 3, 2])
+                        dvx = (1 - u) * (corners[j, 3, 0] - corners[j, 0, 0]) + u * (corners[j, 2, 0] - corners[j, 1, 0])
+                        dvy = (1 - u) * (corners[j, 3, 1] - corners[j, 0, 1]) + u * (corners[j, 2, 1] - corners[j, 1, 1])
+                        dvz = (1 - u) * (corners[j, 3, 2] - corners[j, 0, 2]) + u * (corners[j, 2, 2] - corners[j, 1, 2])
+                        jx = duy * dvz - duz * dvy
+                        jy = duz * dvx - dux * dvz
+                        jz = dux * dvy - duy * dvx
+                        w = 0.25 * np.sqrt(jx * jx + jy * jy + jz * jz) / (nsub * nsub)
+                        a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k,
+                                             want_d, finite, tab, ftab)
+                        ws += a1
+                        wx += a2
+    elif d_img < 8.0 * rj or k * rj > 0.5:
+        for q in range(qweights.shape[1]):
+            a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qpoints[j, q, 0], qpoints[j, q, 1],
+                                 qpoints[j, q, 2], qweights[j, q], njx, njy, njz, k, want_d, finite, tab,
+                                 ftab)
+            ws += a1
+            wx += a2
     else:
-        big_x = k * rh
-        big_y = -k * (zi + qz)
-        f, fx = wave_term(big_x, big_y, tab[0], tab[1], tab[2], tab[3])
-        r0 = np.sqrt(big_x * big_x + big_y * big_y)
-        val = 2.0 * k * f
-        d_r = 2.0 * k * k * fx
-        d_v = 2.0 * k * k * (f + 1.0 / r0)  # d/dz = d/dzeta of F(X, -K(z + zeta))
-    if rh > 0.0:
-        if want_d:
-            hor = -d_r * (njx * dx + njy * dy) / rh
-        else:
-            hor = d_r * (nix * dx + niy * dy) / rh
-    else:
-        hor = 0.0
-    nz = njz if want_d else niz
-    return w * val, w * (hor + nz * d_v)
+        a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, cx, cy, cz, areas[j], njx, njy, njz, k, want_d,
+                             finite, tab, ftab)
+        ws += a1
+        wx += a2
+    return ws, wx
+
+
+@njit(cache=True, inline="always")
+def _centroid_pair(i, j, k, fpoints, fnormals, centers, normals, areas, want_d, finite, tab, ftab):
+    """Wave parts of the pairs (i, j) and (j, i) from one kernel evaluation at the centroids.
+
+    Valid when ``fpoints`` are the centroids under an involutive horizontal isometry (identity or
+    mirror): the two pairs then have the same horizontal distance with z and zeta swapped."""
+    dx = fpoints[i, 0] - centers[j, 0]
+    dy = fpoints[i, 1] - centers[j, 1]
+    rh = np.sqrt(dx * dx + dy * dy)
+    zi = fpoints[i, 2]
+    zj = centers[j, 2]
+    val, d_r, d_z, d_zeta = _kernel(rh, zi, zj, k, finite, tab, ftab)
+    x_ij = _normal_part(dx, dy, rh, d_r, d_z, d_zeta, fnormals[i, 0], fnormals[i, 1], fnormals[i, 2],
+                        normals[j, 0], normals[j, 1], normals[j, 2], want_d)
+    ex = fpoints[j, 0] - centers[i, 0]
+    ey = fpoints[j, 1] - centers[i, 1]
+    x_ji = _normal_part(ex, ey, rh, d_r, d_zeta, d_z, fnormals[j, 0], fnormals[j, 1], fnormals[j, 2],
+                        normals[i, 0], normals[i, 1], normals[i, 2], want_d)
+    return areas[j] * val, areas[j] * x_ij, areas[i] * val, areas[i] * x_ji
 
 
 @njit(cache=True, parallel=True)
@@ -91,6 +181,11 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
     finite : bool
         Finite depth (``ftab``, the fields of a FiniteDepthTable) or deep water (``tab``, the
         fields of the DeepWaterTable).
+    pair_symmetric : bool
+        The field points are the panel centroids under the identity or a mirror (m = n): a pair
+        whose two directions both take the centroid rule is evaluated once for both entries
+        (the kernel depends on R, z and zeta only, and the two directions swap z and zeta), which
+        halves the kernel evaluations of the distant pairs.
 
     Returns
     -------
@@ -101,66 +196,41 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
     n = centers.shape[0]
     s_out = np.empty((m, n), dtype=np.complex128)
     x_out = np.empty((m, n), dtype=np.complex128)
-    gauss = np.array([0.5 - _G, 0.5 + _G])
+    if pair_symmetric and m == n:
+        # row t and row n - 1 - t in one task: n + 1 entries each, balanced over the threads
+        half = (n + 1) // 2
+        for t in prange(half):
+            row = np.int64(t)
+            for side in range(2):
+                i = row if side == 0 else np.int64(n - 1) - row
+                if side == 1 and i == row:
+                    break
+                ws, wx = _entry(i, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
+                                qweights, want_d, finite, tab, ftab)
+                s_out[i, i] = -(s_rankine[i, i] + ws) / FOUR_PI
+                x_out[i, i] = -(x_rankine[i, i] + wx) / FOUR_PI
+                ri = radii[i]
+                for j in range(i + 1, n):
+                    rmax = max(ri, radii[j])
+                    d_img = np.sqrt((fpoints[i, 0] - centers[j, 0]) ** 2 + (fpoints[i, 1] - centers[j, 1]) ** 2
+                                    + (fpoints[i, 2] + centers[j, 2]) ** 2)
+                    if d_img >= 8.0 * rmax and k * rmax <= 0.5:
+                        s_ij, x_ij, s_ji, x_ji = _centroid_pair(i, j, k, fpoints, fnormals, centers, normals, areas,
+                                                                want_d, finite, tab, ftab)
+                    else:
+                        s_ij, x_ij = _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners,
+                                            qpoints, qweights, want_d, finite, tab, ftab)
+                        s_ji, x_ji = _entry(j, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
+                                            qpoints, qweights, want_d, finite, tab, ftab)
+                    s_out[i, j] = -(s_rankine[i, j] + s_ij) / FOUR_PI
+                    x_out[i, j] = -(x_rankine[i, j] + x_ij) / FOUR_PI
+                    s_out[j, i] = -(s_rankine[j, i] + s_ji) / FOUR_PI
+                    x_out[j, i] = -(x_rankine[j, i] + x_ji) / FOUR_PI
+        return s_out, x_out
     for i in prange(m):
-        xi = fpoints[i, 0]
-        yi = fpoints[i, 1]
-        zi = fpoints[i, 2]
-        nix = fnormals[i, 0]
-        niy = fnormals[i, 1]
-        niz = fnormals[i, 2]
         for j in range(n):
-            cx = centers[j, 0]
-            cy = centers[j, 1]
-            cz = centers[j, 2]
-            d_img = np.sqrt((xi - cx) ** 2 + (yi - cy) ** 2 + (zi + cz) ** 2)
-            rj = radii[j]
-            ws = 0.0 + 0.0j
-            wx = 0.0 + 0.0j
-            njx = normals[j, 0]
-            njy = normals[j, 1]
-            njz = normals[j, 2]
-            if d_img < 3.0 * rj:
-                nsub = 4
-                for a in range(nsub):
-                    for b in range(nsub):
-                        for ga in range(2):
-                            for gb in range(2):
-                                u = (a + gauss[ga]) / nsub
-                                v = (b + gauss[gb]) / nsub
-                                c00 = (1 - u) * (1 - v)
-                                c10 = u * (1 - v)
-                                c11 = u * v
-                                c01 = (1 - u) * v
-                                qx = c00 * corners[j, 0, 0] + c10 * corners[j, 1, 0] + c11 * corners[j, 2, 0] + c01 * corners[j, 3, 0]
-                                qy = c00 * corners[j, 0, 1] + c10 * corners[j, 1, 1] + c11 * corners[j, 2, 1] + c01 * corners[j, 3, 1]
-                                qz = c00 * corners[j, 0, 2] + c10 * corners[j, 1, 2] + c11 * corners[j, 2, 2] + c01 * corners[j, 3, 2]
-                                dux = (1 - v) * (corners[j, 1, 0] - corners[j, 0, 0]) + v * (corners[j, 2, 0] - corners[j, 3, 0])
-                                duy = (1 - v) * (corners[j, 1, 1] - corners[j, 0, 1]) + v * (corners[j, 2, 1] - corners[j, 3, 1])
-                                duz = (1 - v) * (corners[j, 1, 2] - corners[j, 0, 2]) + v * (corners[j, 2, 2] - corners[j, 3, 2])
-                                dvx = (1 - u) * (corners[j, 3, 0] - corners[j, 0, 0]) + u * (corners[j, 2, 0] - corners[j, 1, 0])
-                                dvy = (1 - u) * (corners[j, 3, 1] - corners[j, 0, 1]) + u * (corners[j, 2, 1] - corners[j, 1, 1])
-                                dvz = (1 - u) * (corners[j, 3, 2] - corners[j, 0, 2]) + u * (corners[j, 2, 2] - corners[j, 1, 2])
-                                jx = duy * dvz - duz * dvy
-                                jy = duz * dvx - dux * dvz
-                                jz = dux * dvy - duy * dvx
-                                w = 0.25 * np.sqrt(jx * jx + jy * jy + jz * jz) / (nsub * nsub)
-                                a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k,
-                                                     want_d, finite, tab, ftab)
-                                ws += a1
-                                wx += a2
-            elif d_img < 8.0 * rj or k * rj > 0.5:
-                for q in range(qweights.shape[1]):
-                    a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qpoints[j, q, 0], qpoints[j, q, 1],
-                                         qpoints[j, q, 2], qweights[j, q], njx, njy, njz, k, want_d, finite, tab,
-                                         ftab)
-                    ws += a1
-                    wx += a2
-            else:
-                a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, cx, cy, cz, areas[j], njx, njy, njz, k, want_d,
-                                     finite, tab, ftab)
-                ws += a1
-                wx += a2
+            ws, wx = _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                            want_d, finite, tab, ftab)
             s_out[i, j] = -(s_rankine[i, j] + ws) / FOUR_PI
             x_out[i, j] = -(x_rankine[i, j] + wx) / FOUR_PI
     return s_out, x_out
