@@ -1,5 +1,10 @@
 """Dense linear solve: factor once per frequency, solve every right-hand side in one call.
 
+:func:`solve_system` is the entry point of the solver: below :data:`ITERATIVE_MIN_UNKNOWNS` it
+factors (:func:`factor_and_solve`), above it runs GMRES on all right-hand sides at once
+(:mod:`wavebody.bem.iterative`), which costs O(N^2) per iteration against O(N^3) for the LU,
+and falls back to the LU for any column that does not converge.
+
 After the LU factorisation, LAPACK's ``gecon`` estimates the reciprocal condition number of the
 matrix in the 1-norm from the factors, in O(N^2) operations (negligible next to the O(N^3)
 factorisation). A system whose estimate is below :data:`SINGULAR_RCOND` is refused as singular,
@@ -31,6 +36,14 @@ from scipy.linalg.lapack import get_lapack_funcs
 from wavebody.errors import SolverError
 
 logger = logging.getLogger(__name__)
+
+#: "auto" uses GMRES from this many unknowns up (below, the LU is as fast and exact).
+ITERATIVE_MIN_UNKNOWNS = 1500
+#: Relative residual at which a GMRES column stops by default: far below the discretisation error.
+DEFAULT_RTOL = 1e-9
+#: GMRES iterations before a column is handed to the LU (the systems converge in 10 to 25).
+MAX_ITERATIONS = 80
+METHODS = ("auto", "lu", "gmres")
 
 #: Below this reciprocal condition number (1-norm estimate) the system is singular: refused.
 SINGULAR_RCOND = 1e-12
@@ -113,3 +126,56 @@ def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") ->
         raise SolverError(f"{where}: the solution has non-finite values ({_first_bad(x)}): the system is too "
                           f"badly scaled to solve; {_HINT}")
     return x
+
+
+def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method: str = "auto",
+                 rtol: float | np.ndarray = DEFAULT_RTOL) -> np.ndarray:
+    """Solve ``matrix @ x = rhs`` by LU or GMRES, chosen by size.
+
+    Parameters
+    ----------
+    matrix : (n, n) float or complex array
+        The system matrix; overwritten when the LU is used.
+    rhs : (n,) or (n, m) array
+        Right-hand sides.
+    label : str
+        What is being solved, for messages (``"omega = 1.5 rad/s"``).
+    method : {"auto", "lu", "gmres"}
+        ``"auto"``: GMRES from :data:`ITERATIVE_MIN_UNKNOWNS` unknowns up, the LU below.
+    rtol : float or (m,) array
+        Relative residual per column at which GMRES stops (ignored by the LU).
+
+    Returns
+    -------
+    (n,) or (n, m) array
+        The solution.
+
+    Raises
+    ------
+    SolverError
+        As :func:`factor_and_solve`, and for an unknown ``method``.
+    """
+    if method not in METHODS:
+        raise SolverError(f"linear solver {method!r} unknown (allowed: {', '.join(METHODS)})")
+    a = np.asarray(matrix)
+    b = np.asarray(rhs)
+    n = a.shape[0] if a.ndim == 2 else 0
+    use_gmres = method == "gmres" or (method == "auto" and n >= ITERATIVE_MIN_UNKNOWNS)
+    if not use_gmres or b.ndim not in (1, 2) or a.ndim != 2 or a.shape != (n, n) or b.shape[0] != n:
+        return factor_and_solve(a, b, label=label)
+    from wavebody.bem.iterative import gmres
+
+    where = label or "linear solve"
+    if not np.all(np.isfinite(a)):
+        raise SolverError(f"{where}: the influence matrix has non-finite entries: {_first_bad(a)}")
+    if not np.all(np.isfinite(b)):
+        raise SolverError(f"{where}: the right-hand side has non-finite entries: {_first_bad(b)}")
+    cols = b.reshape(n, -1)
+    x, ok, iterations = gmres(a, cols, tol=rtol, max_iter=MAX_ITERATIONS)
+    logger.debug("%s: GMRES, %d unknowns, %d right-hand sides, %d iterations", where, n, cols.shape[1], iterations)
+    if not ok.all() or not np.all(np.isfinite(x)):
+        bad = np.flatnonzero(~ok | ~np.all(np.isfinite(x), axis=0))
+        logger.info("%s: GMRES did not converge in %d iterations for %d of %d right-hand sides; solving them by LU",
+                    where, MAX_ITERATIONS, bad.size, cols.shape[1])
+        x[:, bad] = factor_and_solve(a, cols[:, bad], label=label)
+    return x.reshape(b.shape)

@@ -1,0 +1,109 @@
+"""GMRES on all right-hand sides (bem/iterative.py) and the LU / GMRES choice (bem/linear.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wavebody.bem import linear
+from wavebody.bem.iterative import gmres
+from wavebody.bem.linear import solve_system
+from wavebody.errors import SolverError
+
+
+def _bem_system(panels: int = 400, ka: float = 1.0):
+    """The direct-formulation matrix 1/2 I + D and right-hand sides S n_j of a floating cylinder."""
+    from wavebody.bem.panels import PanelArrays, generalized_normals
+    from wavebody.bem.solver import _Block
+    from wavebody.bem.wave_matrices import placeholder_finite_depth_table
+    from wavebody.green.infinite_depth import load_deep_water_table
+    from wavebody.mesh.shapes import vertical_cylinder
+
+    p = PanelArrays.from_mesh(vertical_cylinder(1.0, draft=0.5, panels=panels, clustering=True))
+    t = load_deep_water_table()
+    s, x = _Block(p, p, True, np.inf, pair_symmetric=True).matrices(ka, (t.meta, t.lut, t.rings, t.coef),
+                                                                    placeholder_finite_depth_table())
+    a = x.copy()
+    a[np.diag_indices(p.n)] += 0.5
+    nrm = generalized_normals(p, (0.0, 0.0, -0.2), ("Surge", "Heave", "Pitch", "Yaw"))
+    return a, s @ nrm
+
+
+def test_gmres_matches_lu_on_a_bem_system():
+    a, b = _bem_system()
+    ref = np.linalg.solve(a, b)
+    x, ok, iterations = gmres(a, b, tol=1e-12)
+    assert ok.all()
+    assert iterations < 60  # second-kind system: tens of iterations, not N
+    scale = np.abs(ref).max(axis=0)
+    assert np.max(np.abs(x - ref).max(axis=0) / scale) < 1e-9
+    # the residual reached is the one asked for, column by column
+    res = np.linalg.norm(a @ x - b, axis=0) / np.linalg.norm(b, axis=0)
+    assert res.max() < 1e-11
+
+
+def test_per_column_tolerances_and_zero_columns():
+    a, b = _bem_system()
+    b = np.concatenate([b, np.zeros((b.shape[0], 1))], axis=1)
+    tol = np.array([1e-4, 1e-10, 1e-4, 1e-10, 1e-10])
+    x, ok, _ = gmres(a, b, tol=tol)
+    assert ok.all()
+    res = np.linalg.norm(a @ x - b, axis=0) / np.maximum(np.linalg.norm(b, axis=0), 1e-300)
+    assert np.all(res[:4] <= tol[:4] * 1.0001)
+    assert res[1] < 1e-9 and res[3] < 1e-9
+    assert np.all(x[:, 4] == 0.0)
+
+
+def test_real_systems_stay_real():
+    rng = np.random.default_rng(1)
+    a = 0.5 * np.eye(80) + 0.03 * rng.standard_normal((80, 80))
+    b = rng.standard_normal((80, 2))
+    x, ok, _ = gmres(a, b, tol=1e-13)
+    assert x.dtype == np.float64 and ok.all()
+    np.testing.assert_allclose(x, np.linalg.solve(a, b), rtol=0, atol=1e-11 * np.abs(x).max())
+
+
+def test_unconverged_columns_fall_back_to_lu(monkeypatch, caplog):
+    # eigenvalues spread over [0.01, 100]: GMRES needs far more than 5 iterations
+    rng = np.random.default_rng(2)
+    q, _ = np.linalg.qr(rng.standard_normal((60, 60)))
+    a = (q * np.logspace(-2, 2, 60)) @ q.T + 0j
+    b = rng.standard_normal((60, 3)) + 0j
+    ref = np.linalg.solve(a, b)
+    monkeypatch.setattr(linear, "MAX_ITERATIONS", 5)
+    with caplog.at_level("INFO", logger="wavebody.bem.linear"):
+        x = solve_system(a.copy(), b, method="gmres", label="omega = 2 rad/s")
+    assert "did not converge" in caplog.text and "omega = 2 rad/s" in caplog.text
+    np.testing.assert_allclose(x, ref, rtol=0, atol=1e-10 * np.abs(ref).max())
+
+
+def test_auto_chooses_by_size(monkeypatch):
+    calls = []
+    real_gmres = gmres
+
+    def spy(*args, **kwargs):
+        calls.append(args[0].shape[0])
+        return real_gmres(*args, **kwargs)
+
+    monkeypatch.setattr("wavebody.bem.iterative.gmres", spy)
+    a, b = _bem_system()
+    n = a.shape[0]
+    x_lu = solve_system(a.copy(), b)  # below the threshold: LU
+    assert calls == []
+    monkeypatch.setattr(linear, "ITERATIVE_MIN_UNKNOWNS", n)
+    x_it = solve_system(a.copy(), b, rtol=1e-12)
+    assert calls == [n]
+    assert np.abs(x_it - x_lu).max() < 1e-9 * np.abs(x_lu).max()
+
+
+def test_singular_and_non_finite_systems_are_refused_on_the_gmres_path(monkeypatch):
+    monkeypatch.setattr(linear, "MAX_ITERATIONS", 10)
+    a = np.ones((40, 40), dtype=complex)
+    with pytest.raises(SolverError, match="omega = 3 rad/s: the boundary-element system is singular"):
+        solve_system(a, np.arange(40.0)[:, None] + 0j, method="gmres", label="omega = 3 rad/s")
+    b = np.eye(40, dtype=complex)
+    b[3, 0] = np.nan
+    with pytest.raises(SolverError, match="right-hand side has non-finite entries"):
+        solve_system(np.eye(40, dtype=complex), b, method="gmres")
+    with pytest.raises(SolverError, match="linear solver 'cholesky' unknown"):
+        solve_system(np.eye(3), np.ones(3), method="cholesky")
