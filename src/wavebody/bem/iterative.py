@@ -40,13 +40,16 @@ __all__ = ["gmres"]
 
 
 def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-10,
-          max_iter: int = 100) -> tuple[np.ndarray, np.ndarray, int]:
-    """Solve ``matrix @ x = rhs`` column by column with unrestarted GMRES, all columns together.
+          max_iter: int = 100, shift: float = 0.0) -> tuple[np.ndarray, np.ndarray, int]:
+    """Solve ``(matrix + shift I) @ x = rhs`` column by column with unrestarted GMRES, all columns
+    together.
 
     Parameters
     ----------
     matrix : (n, n) complex array
         The system matrix (not modified).
+    shift : float
+        Added to the diagonal (the 1/2 of the second-kind equation) without forming the sum.
     rhs : (n, m) float or complex array
         Right-hand sides (real matrix and right-hand sides give a real solution).
     tol : float or (m,) array
@@ -85,7 +88,10 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     active = run
     it = 0
     for it in range(k):
-        w = (a @ basis[active, it].T).T  # (n_active, n)
+        v_it = basis[active, it]  # (n_active, n)
+        w = (a @ v_it.T).T
+        if shift != 0.0:
+            w += shift * v_it
         for _ in range(2):  # classical Gram-Schmidt, twice
             v = basis[active, : it + 1]  # (n_active, it + 1, n)
             h = np.einsum("cjn,cn->cj", v.conj(), w)

@@ -129,13 +129,13 @@ def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") ->
 
 
 def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method: str = "auto",
-                 rtol: float | np.ndarray = DEFAULT_RTOL) -> np.ndarray:
-    """Solve ``matrix @ x = rhs`` by LU or GMRES, chosen by size.
+                 rtol: float | np.ndarray = DEFAULT_RTOL, shift: float = 0.0) -> np.ndarray:
+    """Solve ``(matrix + shift I) @ x = rhs`` by LU or GMRES, chosen by size; ``matrix`` is kept.
 
     Parameters
     ----------
     matrix : (n, n) float or complex array
-        The system matrix; overwritten when the LU is used.
+        The system matrix (not modified: the LU works on a copy).
     rhs : (n,) or (n, m) array
         Right-hand sides.
     label : str
@@ -144,6 +144,8 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
         ``"auto"``: GMRES from :data:`ITERATIVE_MIN_UNKNOWNS` unknowns up, the LU below.
     rtol : float or (m,) array
         Relative residual per column at which GMRES stops (ignored by the LU).
+    shift : float
+        Added to the diagonal (the 1/2 of a second-kind equation).
 
     Returns
     -------
@@ -159,10 +161,17 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
         raise SolverError(f"linear solver {method!r} unknown (allowed: {', '.join(METHODS)})")
     a = np.asarray(matrix)
     b = np.asarray(rhs)
+
+    def lu(columns):
+        full = a.astype(np.result_type(a.dtype, np.float64), copy=True)
+        if shift != 0.0:
+            full[np.diag_indices(full.shape[0])] += shift
+        return factor_and_solve(full, columns, label=label)
+
     n = a.shape[0] if a.ndim == 2 else 0
     use_gmres = method == "gmres" or (method == "auto" and n >= ITERATIVE_MIN_UNKNOWNS)
     if not use_gmres or b.ndim not in (1, 2) or a.ndim != 2 or a.shape != (n, n) or b.shape[0] != n:
-        return factor_and_solve(a, b, label=label)
+        return lu(b)
     from wavebody.bem.iterative import gmres
 
     where = label or "linear solve"
@@ -171,11 +180,11 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
     if not np.all(np.isfinite(b)):
         raise SolverError(f"{where}: the right-hand side has non-finite entries: {_first_bad(b)}")
     cols = b.reshape(n, -1)
-    x, ok, iterations = gmres(a, cols, tol=rtol, max_iter=MAX_ITERATIONS)
+    x, ok, iterations = gmres(a, cols, tol=rtol, max_iter=MAX_ITERATIONS, shift=shift)
     logger.debug("%s: GMRES, %d unknowns, %d right-hand sides, %d iterations", where, n, cols.shape[1], iterations)
     if not ok.all() or not np.all(np.isfinite(x)):
         bad = np.flatnonzero(~ok | ~np.all(np.isfinite(x), axis=0))
         logger.info("%s: GMRES did not converge in %d iterations for %d of %d right-hand sides; solving them by LU",
                     where, MAX_ITERATIONS, bad.size, cols.shape[1])
-        x[:, bad] = factor_and_solve(a, cols[:, bad], label=label)
+        x[:, bad] = lu(cols[:, bad])
     return x.reshape(b.shape)

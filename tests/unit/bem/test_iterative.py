@@ -107,3 +107,15 @@ def test_singular_and_non_finite_systems_are_refused_on_the_gmres_path(monkeypat
         solve_system(np.eye(40, dtype=complex), b, method="gmres")
     with pytest.raises(SolverError, match="linear solver 'cholesky' unknown"):
         solve_system(np.eye(3), np.ones(3), method="cholesky")
+
+
+def test_shift_is_added_to_the_diagonal_and_the_matrix_is_kept():
+    a, b = _bem_system()
+    d = a.copy()
+    d[np.diag_indices(d.shape[0])] -= 0.5  # the dipole matrix D alone
+    keep = d.copy()
+    ref = np.linalg.solve(a, b)
+    for method in ("lu", "gmres"):
+        x = solve_system(d, b, method=method, shift=0.5, rtol=1e-12)
+        assert np.abs(x - ref).max() < 1e-9 * np.abs(ref).max(), method
+        assert np.array_equal(d, keep), method
