@@ -10,6 +10,11 @@ Usage::
     python benchmarks/bench_solver.py --quick    # small CI-sized run
 
 Capytaine is optional (``pip install -e '.[bench]'``); without it its columns read "n/a".
+
+With ``--symmetries none,planes,rotation`` each case also gets a row with its rotational
+symmetry about the z axis (the hemisphere's azimuthal count; the cylinder meshed with polar end
+disks for it), solved by wavebody with ``symmetry="rotation:n"`` and by Capytaine with a
+``RotationSymmetricMesh`` of the same sector; the symmetry column reads ``rot<n>``.
 """
 
 from __future__ import annotations
@@ -36,13 +41,16 @@ def _hulme_a33(kas):
     return np.interp(kas, ka[keep], a33[keep])
 
 
-def _mesh(case: str, panels: int):
+def _mesh(case: str, panels: int, symmetry: str = "none"):
+    """The mesh of ``case``; for the rotation rows the cylinder's end disk is polar (the default
+    square core is only 4-fold symmetric)."""
     from wavebody.mesh.shapes import box, sphere, vertical_cylinder
 
     if case == "hemisphere":
         return sphere(radius=1.0, center=(0.0, 0.0, 0.0), panels=panels)
     if case == "cylinder":
-        return vertical_cylinder(1.0, draft=0.5, panels=panels, clustering=True)
+        disk = "polar" if symmetry == "rotation" else "square"
+        return vertical_cylinder(1.0, draft=0.5, panels=panels, clustering=True, disk=disk)
     if case == "barge":
         return box(size=(4.0, 1.5, 1.0), center=(0.0, 0.0, -0.25), panels=panels).rotated_z(0.3).translated((0.2, 0.1, 0))
     raise ValueError(case)
@@ -52,24 +60,27 @@ def worker(args) -> dict:
     """Run one solver on one case; print a JSON line with timings and results."""
     import resource
 
-    mesh = _mesh(args.case, args.panels)
+    mesh = _mesh(args.case, args.panels, args.symmetry)
     # frequencies at Hulme's tabulated ka (0.2, 0.4, ..., 2.0), so that the accuracy column needs no
     # interpolation of the reference
     table = np.round(np.arange(0.2, 2.01, 0.2), 6)
     kas = table[np.unique(np.round(np.linspace(0, len(table) - 1, args.nfreq)).astype(int))]
     omega = np.sqrt(kas * G)
     depth = np.inf if args.depth == "inf" else float(args.depth)
-    from wavebody.bem.symmetry import detect_planes, half_mesh
+    from wavebody.bem.symmetry import detect_planes, detect_rotation, half_mesh, rotation_symmetrized, sector_mesh
 
     planes = detect_planes(mesh) if args.symmetry == "planes" else ()
-    out = {"panels": mesh.nb_faces, "planes": "+".join(planes) or "none"}
-    if args.symmetry == "planes" and not planes:
-        print("JSON" + json.dumps({**out, "error": "no symmetry plane"}))
+    order = detect_rotation(mesh) if args.symmetry == "rotation" else 0
+    out = {"panels": mesh.nb_faces, "planes": f"rot{order}" if order else "+".join(planes) or "none"}
+    if (args.symmetry == "planes" and not planes) or (args.symmetry == "rotation" and not order):
+        print("JSON" + json.dumps({**out, "error": "no symmetry"}))
         return out
+    if order:
+        mesh = rotation_symmetrized(mesh, order)  # both codes on the same sector, in the same order
     if args.solver == "wavebody":
         from wavebody.bem.solver import solve
 
-        sym = "auto" if planes else "none"
+        sym = f"rotation:{order}" if order else "auto" if planes else "none"
         solve(mesh, omega=omega[:1], rho=RHO, g=G, water_depth=depth, symmetry=sym)  # compile / load numba's cache
         times = []
         for _ in range(args.repeat):
@@ -80,7 +91,11 @@ def worker(args) -> dict:
     elif args.solver == "capytaine":
         import capytaine as cpt
 
-        if planes:
+        if order:
+            wedge = sector_mesh(mesh, order)
+            cmesh = cpt.RotationSymmetricMesh(wedge=cpt.Mesh(vertices=np.array(wedge.vertices),
+                                                             faces=np.array(wedge.faces)), n=order)
+        elif planes:
             part = half_mesh(mesh, planes)  # the quarter (x > 0, y > 0) or the half
             cmesh = cpt.Mesh(vertices=np.array(part.vertices), faces=np.array(part.faces))
             if "xz" in planes:
@@ -154,9 +169,11 @@ def main(argv=None):
     p.add_argument("--cases", default="hemisphere,cylinder,barge", help="comma-separated cases")
     p.add_argument("--sizes", default="500,2000", help="comma-separated panel counts")
     p.add_argument("--depths", default="inf,2", help="comma-separated water depths (m; a = 1 m), inf for deep")
-    p.add_argument("--symmetry", default="none", choices=["none", "planes"], help=argparse.SUPPRESS)
+    p.add_argument("--symmetry", default="none", choices=["none", "planes", "rotation"], help=argparse.SUPPRESS)
     p.add_argument("--symmetries", default="none,planes",
-                   help="rows without symmetry ('none') and with the body's symmetry planes ('planes')")
+                   help="rows without symmetry ('none'), with the body's symmetry planes ('planes') and with its "
+                        "rotational symmetry about the z axis ('rotation': hemisphere and cylinder, the latter "
+                        "with polar end disks; Capytaine with RotationSymmetricMesh on the same sector)")
     args = p.parse_args(argv)
     if args.worker:
         worker(argparse.Namespace(**{**vars(args), "solver": args.worker}))
@@ -181,7 +198,7 @@ def main(argv=None):
     print("-" * len(header))
     for case, n, depth, symmetry in cases:
         wb = run("wavebody", case, n, depth, nfreq, repeat, symmetry)
-        if wb.get("error") == "no symmetry plane":
+        if wb.get("error") == "no symmetry":
             continue
         cp = run("capytaine", case, n, depth, nfreq, repeat, symmetry) if have_cpt else {"error": "n/a"}
         lu = run("lu", case, n, depth, nfreq, repeat)

@@ -20,6 +20,13 @@ generalized eigenproblem of the lid unknowns
 
     (2 pi I + D_LL - S_LS S_SS^-1 D_SL) psi = K (S_LL - S_LS S_SS^-1 S_SL) psi.
 
+Symmetry: the problem splits like the solver's (:mod:`wavebody.bem.symmetry`), one independent
+eigenproblem per character, whose eigenvalues together are those of the whole: per parity about
+the mirror planes shared by hull and lid, or, for a hull with a rotational symmetry of higher
+order, per Fourier mode m = 0 .. n - 1 about the z axis (with a lid built from one sector,
+:func:`wavebody.mesh.lid.rotational_lid_mesh`; modes m and n - m give the same values, the pairs of
+a body of revolution).
+
 Cost: one real LU of the hull's Rankine matrix and an eigenproblem of the lid size. For
 Garrison's cylinder (T/a = 0.5) the exact values are nu = j_mn coth(j_mn T/a) = 2.882 (m = 0),
 4.002 (m = 1), 5.196 (m = 2), 5.564 (m = 0); at 1000 hull panels this gives them within 1 %.
@@ -67,6 +74,40 @@ def _influence(field_points: np.ndarray, field_normals: np.ndarray, src: Mesh, w
     return s, d
 
 
+def _reduced(hull: Mesh, lid: Mesh, lid_size: float | None):
+    """The symmetry shared by ``hull`` and ``lid`` and their first blocks: (sym, hull, lid).
+
+    With a rotation (as :func:`wavebody.bem.symmetry.detect_symmetry` chooses it), a generated
+    lid (``lid_size`` not None) is built again from one sector
+    (:func:`wavebody.mesh.lid.rotational_lid_mesh`) and a given one is used if it has the
+    rotation; otherwise the mirror planes shared by both are used, or none."""
+    from wavebody.bem.symmetry import (Planes, Rotation, detect_planes, detect_symmetry, first_sector, half_mesh,
+                                       is_rotation_symmetric, rotation_symmetrized, symmetrized)
+    from wavebody.errors import MeshError
+    from wavebody.mesh.lid import rotational_lid_mesh
+
+    sym = detect_symmetry(hull)
+    if isinstance(sym, Rotation):
+        n = sym.n
+        hull_n = rotation_symmetrized(hull, n)
+        lid_n = None
+        if lid_size is None:
+            lid_n = rotation_symmetrized(lid, n) if is_rotation_symmetric(lid, n) else None
+        else:
+            try:
+                lid_n = rotational_lid_mesh(hull_n, n, panel_size=lid_size, margin=0.0)
+            except MeshError:
+                lid_n = None
+        if lid_n is not None:
+            return sym, first_sector(hull_n, n), first_sector(lid_n, n)
+    planes = detect_planes(hull)
+    if planes and not detect_planes(symmetrized(lid, planes)) == planes:
+        planes = ()
+    if not planes:
+        return None, hull, lid
+    return Planes(planes), half_mesh(hull, planes), half_mesh(symmetrized(lid, planes), planes)
+
+
 def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: float | None = None,
                           lid: Mesh | None = None, hull_sources: np.ndarray | None = None) -> np.ndarray:
     """The irregular wavenumbers K = omega^2 / g (1/m) of ``hull``, sorted, up to ``k_max``.
@@ -98,13 +139,14 @@ def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: flo
     from wavebody.mesh.clipping import waterline_segments
     from wavebody.mesh.lid import lid_mesh, waterline_loops
 
+    lid_size = None
     if lid is None:
         if not waterline_loops(hull):
             return np.zeros(0)
         seg = waterline_segments(hull)
         size = float(np.mean(np.linalg.norm(seg[:, 1] - seg[:, 0], axis=1)))
-        size = max(size, np.sqrt(_waterplane_area(hull) / MAX_LID_PANELS))
-        lid = lid_mesh(hull, panel_size=size, margin=0.0)
+        lid_size = max(size, np.sqrt(_waterplane_area(hull) / MAX_LID_PANELS))
+        lid = lid_mesh(hull, panel_size=lid_size, margin=0.0)
     if lid is None or lid.nb_faces == 0:
         return np.zeros(0)
     # the sea-bed image closes the interior region only for a hull standing on the bed
@@ -112,27 +154,21 @@ def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: flo
         water_depth = np.inf
     if np.any(lid.normals[:, 2] < 0):  # orient the lid up (outward of the interior region)
         lid = lid.flipped() if np.all(lid.normals[:, 2] < 0) else lid
-    # symmetry planes shared by hull and lid split the problem into independent ones (one per
-    # parity about each plane), whose eigenvalues together are those of the whole
-    from wavebody.bem.symmetry import characters, detect_planes, group, half_mesh, mirrored_points, symmetrized
-
-    planes = detect_planes(hull)
-    if planes and not detect_planes(symmetrized(lid, planes)) == planes:
-        planes = ()
-    if planes:
-        hull, lid = half_mesh(hull, planes), half_mesh(symmetrized(lid, planes), planes)
+    sym, hull, lid = _reduced(hull, lid, lid_size)
+    if sym is not None:
         hull_sources = None
     lid_normals = np.tile([0.0, 0.0, 1.0], (lid.nb_faces, 1))
     hull_normals = -hull.normals  # outward normal of the interior region
-    signs = group(planes)
-    table = characters(planes)
 
-    def blocks(points, normals, src, want_d=False):
-        """Per character: sum_g chi(g) (S, D) of ``src`` at the mirrored points g x."""
-        per_image = [_influence(mirrored_points(points, g), mirrored_points(normals, g), src, water_depth)
-                     for g in signs]
-        return [(sum(c * m[0] for c, m in zip(row, per_image)), sum(c * m[1] for c, m in zip(row, per_image)))
-                for row in table]
+    def blocks(points, normals, src):
+        """Per character: sum_g conj(chi(g)) (S, D) of ``src`` at the moved points g x."""
+        if sym is None:
+            return [_influence(points, normals, src, water_depth)]
+        moved = np.concatenate(sym.images(points))
+        s, d = _influence(moved, np.concatenate(sym.images(normals)), src, water_depth)
+        shape = (sym.order, points.shape[0], src.nb_faces)
+        s, d = sym.combine(s.reshape(shape)), sym.combine(d.reshape(shape))
+        return list(zip(s, d))
 
     # rows: hull collocation points; columns: hull panels (with normals reversed) or lid panels
     if hull_sources is not None and not np.isfinite(water_depth):
@@ -148,7 +184,7 @@ def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: flo
         lu = scipy.linalg.lu_factor(s_ss, check_finite=False)
         t_d = scipy.linalg.lu_solve(lu, d_sl, check_finite=False)
         t_s = scipy.linalg.lu_solve(lu, s_sl, check_finite=False)
-        p = 2.0 * np.pi * np.eye(lid.nb_faces) + d_ll - s_ls @ t_d
+        p = 2.0 * np.pi * np.eye(s_ll.shape[0]) + d_ll - s_ls @ t_d
         q = s_ll - s_ls @ t_s
         # q (a single-layer operator on the lid, reduced by the hull) is well conditioned: a
         # standard eigenproblem of q^-1 p costs a third of the generalized (QZ) one

@@ -17,6 +17,7 @@ Zero and infinite frequency are the limits phi_z = 0 and phi = 0 on z = 0 (added
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 from typing import Callable, Sequence
 
@@ -26,7 +27,7 @@ from wavebody.bem.linear import factor_and_solve
 from wavebody.bem.panels import PanelArrays, generalized_normals, DOF_INDEX
 from wavebody.bem.rankine_matrices import rankine_influence, rankine_matrices
 from wavebody.bem.results import DOF_NAMES, RawResults
-from wavebody.bem.symmetry import half_mesh, resolve_planes, symmetrized
+from wavebody.bem.symmetry import Planes, Rotation, resolve_symmetry
 from wavebody.checks.preflight import preflight
 from wavebody.errors import SolverError
 from wavebody.mesh.mesh import Mesh
@@ -109,46 +110,67 @@ class _Block:
                           self.pair_symmetric)
 
 
-class _SymmetricBlock:
-    """The blocks S_chi, X_chi of a mirror-symmetric influence (see :mod:`wavebody.bem.symmetry`).
+def _images(field: PanelArrays, sym: Planes | Rotation) -> list[PanelArrays]:
+    """``field`` moved by every element of the group ``sym`` (identity first): the collocation
+    points, normals, corners and quadrature points transformed, areas and radii kept."""
+    def moved(a: np.ndarray) -> list[np.ndarray]:
+        return [np.ascontiguousarray(b.reshape(a.shape)) for b in sym.images(a.reshape(-1, 3))]
 
-    ``field`` and ``src`` are the half (or quarter) panels; one :class:`_Block` per mirror image
-    g holds the influence of ``src`` on the mirrored collocation points g x_i.
+    parts = zip(*(moved(a) for a in (field.centers, field.normals, field.corners, field.qpoints)))
+    return [dataclasses.replace(field, centers=c, normals=n, corners=k, qpoints=q) for c, n, k, q in parts]
+
+
+def _stacked(fields: Sequence[PanelArrays]) -> PanelArrays:
+    """One PanelArrays holding the panels of ``fields`` one after the other."""
+    if len(fields) == 1:
+        return fields[0]
+    return PanelArrays(*(np.ascontiguousarray(np.concatenate([getattr(f, name) for f in fields]))
+                         for name in ("centers", "normals", "areas", "radii", "corners", "qpoints", "qweights")))
+
+
+class _SymmetricBlock:
+    """The per-character blocks S_chi, X_chi of a symmetric influence (see :mod:`wavebody.bem.symmetry`).
+
+    ``field`` and ``src`` are the first blocks of two meshes in block order (the half, quarter or
+    sector). Mirror planes: one :class:`_Block` per mirror image g holds the influence of ``src``
+    on the mirrored collocation points g x_i (an involution: the kernel of (i, j) serves (j, i)
+    when ``field is src``). Rotation: one block for the identity and one for the collocation
+    points of the n - 1 other rotations stacked (a rotation by 2 pi p / n, p != 0, is not an
+    involution for n > 2). The characters' matrices are the sums
+    sum_g conj(chi(g)) A(g x_i, H_j) (:meth:`~wavebody.bem.symmetry.Planes.combine`,
+    :meth:`~wavebody.bem.symmetry.Rotation.combine`, the latter an FFT over the blocks).
     """
 
-    def __init__(self, field: PanelArrays, src: PanelArrays, planes: tuple[str, ...], want_d: bool,
+    def __init__(self, field: PanelArrays, src: PanelArrays, sym: Planes | Rotation, want_d: bool,
                  water_depth: float, keep_parts: bool = False):
-        import dataclasses
 
-        from wavebody.bem.symmetry import characters, group, mirrored_points
+        self.sym = sym
+        self.shape = (sym.order, field.n, src.n)
+        images = _images(field, sym)
+        if isinstance(sym, Rotation):
+            groups = [(images[:1], field is src), (images[1:], False)]
+        else:
+            groups = [([image], field is src) for image in images]
+        self.blocks = [_Block(_stacked(fields), src, want_d, water_depth, keep_parts=keep_parts,
+                              pair_symmetric=pair) for fields, pair in groups if fields]
 
-        self.table = characters(planes)
-        self.blocks = []
-        for sign in group(planes):
-            mirrored = dataclasses.replace(field, centers=mirrored_points(field.centers, sign),
-                                           normals=mirrored_points(field.normals, sign))
-            self.blocks.append(_Block(mirrored, src, want_d, water_depth, keep_parts=keep_parts,
-                                      pair_symmetric=field is src))
+    def _combined(self, per_block: list[np.ndarray]) -> np.ndarray:
+        """The (|G|, m, n) character sums of the blocks' matrices (stacked in group order)."""
+        return self.sym.combine(np.concatenate(per_block, axis=0).reshape(self.shape))
 
     def limit_matrices(self, sign: float) -> list[tuple[np.ndarray, np.ndarray]]:
         """[(S_chi, X_chi)] of the zero (``sign`` = 1) or infinite (-1) frequency limit, as the
         full system uses them: -(R0 + sign R1) / 4 pi."""
-        out = []
-        for row in self.table:
-            s = sum(c * (b.parts[0] + sign * b.parts[1]) for c, b in zip(row, self.blocks))
-            x = sum(c * (b.parts[2] + sign * b.parts[3]) for c, b in zip(row, self.blocks))
-            out.append((-s / (4 * np.pi), -x / (4 * np.pi)))
-        return out
+        s = self._combined([b.parts[0] + sign * b.parts[1] for b in self.blocks])
+        x = self._combined([b.parts[2] + sign * b.parts[3] for b in self.blocks])
+        return [(-s[c] / (4 * np.pi), -x[c] / (4 * np.pi)) for c in range(self.shape[0])]
 
     def matrices(self, k: float, tab, ftab) -> list[tuple[np.ndarray, np.ndarray]]:
         """[(S_chi, X_chi)] for every character chi, at the quadrature wavenumber ``k``."""
-        per_image = [b.matrices(k, tab, ftab) for b in self.blocks]
-        out = []
-        for row in self.table:
-            s = sum(c * m[0] for c, m in zip(row, per_image))
-            x = sum(c * m[1] for c, m in zip(row, per_image))
-            out.append((s, x))
-        return out
+        per_block = [b.matrices(k, tab, ftab) for b in self.blocks]
+        s = self._combined([m[0] for m in per_block])
+        x = self._combined([m[1] for m in per_block])
+        return [(s[c], x[c]) for c in range(self.shape[0])]
 
 
 def _parts(matrices) -> list:
@@ -156,18 +178,60 @@ def _parts(matrices) -> list:
     return matrices if isinstance(matrices, list) else [matrices]
 
 
-def _split_solve(solver, parts_matrices, rhs: np.ndarray, planes: tuple[str, ...]):
+def _split_solve(solver, parts_matrices, rhs: np.ndarray, sym: Planes | Rotation | None):
     """Solve block by block: ``solver(s, x, v)`` on each character's part of ``rhs``; joined back.
 
-    ``solver`` returns one array or a tuple of arrays (hull and lid unknowns), each joined."""
-    from wavebody.bem.symmetry import join, split
-
-    if not planes:
+    ``sym`` is the group (:class:`~wavebody.bem.symmetry.Planes`, :class:`~wavebody.bem.symmetry.Rotation`)
+    or None. ``solver`` returns one array or a tuple of arrays (hull and lid unknowns), each
+    joined. Real data (the zero- and infinite-frequency limits) give a real solution also with the
+    complex characters of a rotation (their imaginary parts are rounding)."""
+    if sym is None:
         return solver(*parts_matrices[0], rhs)
-    results = [solver(*m, v) for m, v in zip(parts_matrices, split(rhs, planes))]
+    real = not np.iscomplexobj(rhs)
+
+    def joined(values):
+        out = sym.join(values)
+        return out.real.copy() if real and np.iscomplexobj(out) else out
+
+    results = [solver(*m, v) for m, v in zip(parts_matrices, sym.split(rhs))]
     if isinstance(results[0], tuple):
-        return tuple(join([r[k] for r in results], planes) for k in range(len(results[0])))
-    return join(results, planes)
+        return tuple(joined([r[k] for r in results]) for k in range(len(results[0])))
+    return joined(results)
+
+
+def _symmetric_lid(mesh: Mesh, work: Mesh, lid: Mesh | None, sym: Planes | Rotation | None):
+    """The symmetry, hull and lid of a solve that uses the lid: (sym, hull, lid).
+
+    ``mesh`` is the hull as given, ``work`` the hull rebuilt in the block order of ``sym`` and
+    ``lid`` the lid given (None: generated). With a rotation, the lid is built from one sector
+    (:func:`wavebody.mesh.lid.rotational_lid_mesh`) or, if given, rebuilt from one; when that is
+    impossible (several waterlines, a waterline not around the axis, a given lid without that
+    symmetry) the solve falls back to the mirror planes of the hull or to none, logged at INFO.
+    With mirror planes, the lid is rebuilt from its half or quarter."""
+    from wavebody.bem.symmetry import detect_planes, is_rotation_symmetric, rotation_symmetrized
+    from wavebody.errors import MeshError
+    from wavebody.mesh.lid import lid_mesh, rotational_lid_mesh
+
+    if isinstance(sym, Rotation):
+        if lid is not None:
+            if is_rotation_symmetric(lid, sym.n):
+                return sym, work, rotation_symmetrized(lid, sym.n)
+            reason = f"the lid '{lid.name}' given is not symmetric under the rotation by 360/{sym.n} degrees"
+        else:
+            try:
+                return sym, work, rotational_lid_mesh(work, sym.n)
+            except MeshError as exc:
+                reason = str(exc)
+        planes = detect_planes(mesh)
+        log.info("mesh '%s': no rotation-symmetric lid (%s); the solve uses %s instead of the %d-fold rotation",
+                 mesh.name, reason, f"the symmetry planes {list(planes)}" if planes else "no symmetry", sym.n)
+        sym = Planes(planes) if planes else None
+        work = sym.symmetrized(mesh) if sym is not None else mesh
+    if lid is None:
+        lid = lid_mesh(work)
+    if lid is not None and sym is not None:
+        lid = sym.symmetrized(lid)
+    return sym, work, lid
 
 
 def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.ndarray, big_k: float,
@@ -265,7 +329,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     formulation : {"direct", "source"}
     irregular_frequency_removal : bool
         Remove the irregular frequencies with a lid on the interior waterplane (the default; the
-        lid is generated by :func:`wavebody.mesh.lid.lid_mesh` unless ``lid`` is given). Only for
+        lid is generated by :func:`wavebody.mesh.lid.lid_mesh`, or with a rotational symmetry by
+        :func:`wavebody.mesh.lid.rotational_lid_mesh`, unless ``lid`` is given). Only for
         the direct formulation and surface-piercing bodies; ignored at zero and infinite frequency.
     lid : Mesh, optional
         Panels on the interior waterplane z = 0 to use instead of the generated lid (see
@@ -280,11 +345,16 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     check : bool
         Run the pre-flight checks (:mod:`wavebody.checks.preflight`: panel size against the
         wavelength, depth, memory and time) and issue one grouped warning (the default).
-    symmetry : "auto", "none" or sequence of {"xz", "yz"}
-        Vertical symmetry planes to exploit (y = 0 and x = 0): detected from the panels by
-        default. The mesh is then rebuilt from its half or quarter (block order, see
-        :mod:`wavebody.bem.symmetry`), and each frequency solves 2 or 4 independent systems of
-        N/2 or N/4 unknowns; the results equal those of the full system to rounding.
+    symmetry : "auto", "none", "rotation", "rotation:N" or sequence of {"xz", "yz"}
+        Symmetry to exploit (see :mod:`wavebody.bem.symmetry`): the vertical planes y = 0 and
+        x = 0, or the rotation by 360/N degrees about the z axis (x = y = 0; ``"rotation"``: the
+        largest N found). ``"auto"`` (the default) detects both and takes the rotation when it
+        has more elements than the group of the planes found (N > 2 or 4), else the planes. The
+        mesh is then rebuilt from its half, quarter or sector (block order), and each frequency
+        solves 2, 4 or N independent systems of N_panels/2, /4 or /N unknowns; the results equal
+        those of the full system to rounding. With a rotation the lid is built from one sector
+        too; when that is impossible (several waterlines, a waterline not around the axis) the
+        solve falls back to the planes or to none (logged at INFO).
     on_frequency : callable, optional
         Called as ``on_frequency(i, results)`` as soon as frequency ``i`` is solved, ``results``
         a function without arguments that returns the :class:`RawResults` so far (the entries
@@ -303,7 +373,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     from wavebody.bem.irregular import irregular_wavenumbers
     from wavebody.green.finite_depth import prepare_finite_depth
     from wavebody.green.infinite_depth import load_deep_water_table
-    from wavebody.mesh.lid import lid_mesh, lowest_irregular_wavenumber, waterline_loops
+    from wavebody.mesh.lid import lowest_irregular_wavenumber, waterline_loops
 
     if formulation not in FORMULATIONS:
         raise SolverError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
@@ -333,46 +403,45 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
 
     if check:
         preflight(mesh, omega=omegas, water_depth=water_depth)
-    planes = resolve_planes(mesh, symmetry)
+    sym = resolve_symmetry(mesh, symmetry)
     limits = bool(np.any(omegas == 0.0) or np.any(np.isinf(omegas)))
-    if planes:
-        mesh = symmetrized(mesh, planes)  # block order [H, g H, ...]
+    if lid is not None and formulation != "direct":
+        raise SolverError("irregular-frequency removal (a lid) is implemented for the direct formulation only")
+    if lid is None and irregular_frequency_removal and formulation != "direct":
+        log.warning("irregular-frequency removal needs the direct formulation; the source formulation runs without")
+    work = sym.symmetrized(mesh) if sym is not None else mesh  # block order [H, g H, ...]
+    # the lid is only needed from just below the lowest possible irregular frequency up
+    finite_w = omegas[np.isfinite(omegas) & (omegas > 0)]
+    k_top = float(np.max(finite_w) ** 2 / g) if finite_w.size else 0.0
+    k_lid = LID_SAFETY * lowest_irregular_wavenumber(work) if waterline_loops(work) else np.inf
+    use_lid = (lid is not None or (irregular_frequency_removal and formulation == "direct")) and k_top >= k_lid
+    if use_lid:
+        sym, work, lid = _symmetric_lid(mesh, work, lid, sym)
+    mesh = work
+    log.debug("mesh '%s': symmetry %s", mesh.name, sym.label if sym is not None else "none")
     p = PanelArrays.from_mesh(mesh)
     nrm = generalized_normals(p, rotation_center, dofs)
     want_d = formulation == "direct"
     s0 = None
-    if planes:
-        half = PanelArrays.from_mesh(half_mesh(mesh, planes))
-        hull = _SymmetricBlock(half, half, planes, want_d, water_depth, keep_parts=limits)
+    if sym is not None:
+        reduced = PanelArrays.from_mesh(sym.reduced(mesh))
+        hull = _SymmetricBlock(reduced, reduced, sym, want_d, water_depth, keep_parts=limits)
     else:
         s0, s1, x0, x1 = rankine_matrices(p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights, want_d)
         hull = _Block(p, p, want_d, water_depth, rankine=(s0 + s1, x0 + x1), pair_symmetric=True)
-    lid_panels = None
-    if lid is not None and formulation != "direct":
-        raise SolverError("irregular-frequency removal (a lid) is implemented for the direct formulation only")
-    if lid is None and irregular_frequency_removal and formulation == "direct":
-        lid = lid_mesh(mesh)
-    elif irregular_frequency_removal and formulation != "direct":
-        log.warning("irregular-frequency removal needs the direct formulation; the source formulation runs without")
-    # the lid is only needed from just below the lowest possible irregular frequency up
-    finite_w = omegas[np.isfinite(omegas) & (omegas > 0)]
-    k_top = float(np.max(finite_w) ** 2 / g) if finite_w.size else 0.0
-    k_lid = np.inf
     irregular = np.zeros(0)
-    if waterline_loops(mesh):
-        k_lid = LID_SAFETY * lowest_irregular_wavenumber(mesh)
-        if diagnostics and k_top >= k_lid:
-            irregular = irregular_wavenumbers(mesh, water_depth=water_depth, k_max=1.2 * k_top,
-                                              hull_sources=None if finite else s0)
-    if lid is not None and lid.nb_faces > 0 and k_top >= k_lid:
-        if planes:
-            lid = symmetrized(lid, planes)
-            lid_half = PanelArrays.from_mesh(half_mesh(lid, planes))
-            blocks = {"SL": _SymmetricBlock(half, lid_half, planes, want_d, water_depth),
-                      "LS": _SymmetricBlock(lid_half, half, planes, want_d, water_depth),
-                      "LL": _SymmetricBlock(lid_half, lid_half, planes, want_d, water_depth)}
+    if diagnostics and k_top >= k_lid:
+        irregular = irregular_wavenumbers(mesh, water_depth=water_depth, k_max=1.2 * k_top,
+                                          hull_sources=None if finite else s0)
+    lid_panels = None
+    if use_lid and lid is not None:
         lid_panels = PanelArrays.from_mesh(lid)
-        if not planes:
+        if sym is not None:
+            lid_reduced = PanelArrays.from_mesh(sym.reduced(lid))
+            blocks = {"SL": _SymmetricBlock(reduced, lid_reduced, sym, want_d, water_depth),
+                      "LS": _SymmetricBlock(lid_reduced, reduced, sym, want_d, water_depth),
+                      "LL": _SymmetricBlock(lid_reduced, lid_reduced, sym, want_d, water_depth)}
+        else:
             blocks = {"SL": _Block(p, lid_panels, want_d, water_depth),
                       "LS": _Block(lid_panels, p, want_d, water_depth),
                       "LL": _Block(lid_panels, lid_panels, want_d, water_depth, pair_symmetric=True)}
@@ -412,7 +481,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
                                      "lid_panels": 0 if lid_panels is None else lid_panels.n,
                                      "lid_from_wavenumber": float(k_lid) if lid_panels is not None else -1.0,
                                      "lid_used": lid_used.astype(int).tolist(), "diagnostics": bool(diagnostics),
-                                     "symmetry": list(planes)},
+                                     "symmetry": sym.label if sym is not None else []},
             body_size=size, panel_size=float(2.0 * p.radii.max()), kochin_theta=theta, kochin_radiation=kochin_rad if diagnostics else None,
             kochin_diffraction=kochin_dif if diagnostics else None, far_field_damping=far_field if diagnostics else None,
             newman_damping=newman if diagnostics else None, irregular_wavenumbers=irregular, lid_used=lid_used,
@@ -428,9 +497,9 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         label = f"omega = {w:.6g} rad/s"
         if w == 0.0 or np.isinf(w):
             sign = 1.0 if w == 0.0 else -1.0
-            if planes:
+            if sym is not None:
                 phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label),
-                                   hull.limit_matrices(sign), nrm, planes)
+                                   hull.limit_matrices(sign), nrm, sym)
             else:
                 s = -(s0 + sign * s1) / (4 * np.pi)
                 x = -(x0 + sign * x1) / (4 * np.pi)
@@ -453,7 +522,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         phi_inc = np.stack([incident_potential(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
         phi_inc_mean = np.einsum("bnq,nq->bn", phi_inc, p.qweights) / p.areas[None, :]
         rhs = np.concatenate([nrm.astype(complex), -dphi_dn.T], axis=1)
-        phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label), mats, rhs, planes)
+        phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label), mats, rhs, sym)
         loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
         mu = None
         near = bool(np.any(np.abs(big_k - irregular) <= LID_BAND * irregular))
@@ -462,7 +531,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in blocks.items()}
             per_part = [(s, x, {key: m[c] for key, m in lid_mats.items()}) for c, (s, x) in enumerate(mats)]
             phi, mu = _split_solve(lambda s, x, lb, v: _potentials_with_lid(s, x, lb, v, big_k, label), per_part, rhs,
-                                   planes)
+                                   sym)
             loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
             lid_used[iw] = True
         added[iw], damping[iw], d_all, fk_all, h_all = loads

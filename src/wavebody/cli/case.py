@@ -157,8 +157,9 @@ class SolverOptions:
         Potential (direct) or source-distribution formulation.
     irregular_frequency_removal : bool
         Whether to remove the irregular frequencies (lid method).
-    symmetry : "auto", "none" or tuple of {"xz", "yz"}
-        Mirror planes to exploit ("auto": detect them).
+    symmetry : "auto", "none", "rotation", "rotation:N" or tuple of {"xz", "yz"}
+        Symmetry to exploit: mirror planes, or the N-fold rotation about the z axis ("rotation":
+        the largest N found; "auto": detect, see :func:`wavebody.bem.solver.solve`).
     scheduler : str or None
         Address of a dask.distributed scheduler (e.g. ``"tcp://10.0.0.5:8786"``) to solve the
         frequencies on; None: on this machine.
@@ -227,12 +228,14 @@ _REQUIRED_SECTIONS = ("body", "waves")
 # built-in shapes: (required keys, optional keys)
 _SHAPES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "sphere": (("radius",), ("center", "panels", "clustering")),
-    "vertical_cylinder": (("radius",), ("center", "length", "draft", "panels", "bottom", "clustering")),
+    "vertical_cylinder": (("radius",), ("center", "length", "draft", "panels", "bottom", "clustering", "disk")),
     "box": (("size",), ("center", "panels", "clustering")),
 }
 _FORMULATIONS = ("direct", "source")
 _FORMATS = ("netcdf", "wamit", "csv")
 _PLANES = ("xz", "yz")
+_DISKS = ("square", "polar")
+_ROTATION = "rotation"
 _RANGE_KEYS = ("start", "stop", "num")
 #: Upper bounds of counts in a case file (beyond them the run could never fit in memory).
 MAX_FREQUENCIES = 100_000
@@ -403,6 +406,12 @@ def _shape(ctx: _Ctx, table: Mapping[str, Any], env: Environment) -> ShapeSpec:
                               f"in memory)")
         elif key in ("clustering", "bottom"):
             params[key] = _bool(ctx, where, value)
+        elif key == "disk":
+            if value not in _DISKS:
+                hint = _suggest(value, _DISKS) if isinstance(value, str) else ""
+                raise ctx.bad(where, value, f"must be one of: {', '.join(_DISKS)} (the end disks: a square core, or "
+                              f"polar rings for an n-fold rotational symmetry){hint}")
+            params[key] = value
     center = params.get("center", (0.0, 0.0, 0.0))
     if name == "vertical_cylinder":
         if ("length" in params) == ("draft" in params):
@@ -615,6 +624,12 @@ def _waves(source: str, table: Mapping[str, Any], env: Environment) -> Waves:
     return Waves(omega=tuple(omega), directions=directions, length_scale=length_scale)
 
 
+def _is_rotation_order(value: str) -> bool:
+    """True for ``"rotation:N"`` with N an integer >= 2."""
+    head, _, tail = value.partition(":")
+    return head == _ROTATION and tail.isdigit() and int(tail) >= 2
+
+
 def _solver(source: str, table: Mapping[str, Any]) -> SolverOptions:
     ctx = _Ctx(source, "solver")
     ctx.check_keys(table, _SECTIONS["solver"])
@@ -628,9 +643,10 @@ def _solver(source: str, table: Mapping[str, Any]) -> SolverOptions:
     symmetry: str | tuple[str, ...] = opts.symmetry
     if "symmetry" in table:
         value = table["symmetry"]
-        message = 'must be "auto", "none", or a list of mirror planes among "xz", "yz"'
+        message = ('must be "auto", "none", or a list of mirror planes among "xz", "yz", or "rotation" / '
+                   '"rotation:N" (N-fold rotation about the z axis, N an integer >= 2)')
         if isinstance(value, str):
-            if value not in ("auto", "none"):
+            if value not in ("auto", "none", _ROTATION) and not _is_rotation_order(value):
                 raise ctx.bad("symmetry", value, message)
             symmetry = value
         elif isinstance(value, list):

@@ -6,6 +6,11 @@ to the waterline polygon when that polygon is convex and kept whole when it lies
 non-convex one; several separate waterlines (a catamaran, a semi-submersible) each get their lid.
 The lid is not part of the hull: it carries the auxiliary unknowns of the extended boundary
 integral equation and is ignored for hydrostatics.
+
+For a hull with n-fold rotational symmetry about the z axis, :func:`rotational_lid_mesh` builds
+a lid with the same symmetry, in the block order of :mod:`wavebody.bem.symmetry`: the lid of one
+sector (the fan of triangles from the axis to the sector's waterline edges, cut into rings of
+quadrilaterals around a triangle at the axis) and its n - 1 rotations.
 """
 
 from __future__ import annotations
@@ -190,6 +195,100 @@ def lid_mesh(hull: Mesh, *, panel_size: float | None = None, margin: float | Non
     if not panels:
         return None
     return Mesh.from_panels(np.array(panels, dtype=float), name=f"{hull.name}_lid")
+
+
+def _sector_chain(poly: np.ndarray, n: int, name: str) -> np.ndarray:
+    """The waterline vertices (k + 1, 2) of one sector of a counter-clockwise waterline ``poly``
+    that is star-shaped about the axis: from its first vertex w_0 to w_k = h w_0, h the rotation
+    by 2 pi / n (the last one exactly the rotated first).
+
+    Raises
+    ------
+    MeshError
+        If the waterline passes through the axis, is not crossed once by every ray from the axis,
+        or is not mapped onto itself by the rotation.
+    """
+    r = np.hypot(poly[:, 0], poly[:, 1])
+    tol = 1e-8 * float(r.max())
+    if r.min() <= 1e3 * tol:
+        raise MeshError(f"mesh '{name}': the waterline passes through the z axis")
+    phi = np.unwrap(np.arctan2(np.append(poly[:, 1], poly[0, 1]), np.append(poly[:, 0], poly[0, 0])))
+    if np.any(np.diff(phi) <= 0.0) or abs(phi[-1] - phi[0] - 2.0 * np.pi) > 1e-6:
+        raise MeshError(f"mesh '{name}': the waterline does not go once around the z axis with every ray from the "
+                        "axis crossing it once (not star-shaped about the axis)")
+    c, s = np.cos(2.0 * np.pi / n), np.sin(2.0 * np.pi / n)
+    target = np.array([c * poly[0, 0] - s * poly[0, 1], s * poly[0, 0] + c * poly[0, 1]])
+    j = int(np.argmin(np.linalg.norm(poly - target, axis=1)))
+    if np.linalg.norm(poly[j] - target) > 10.0 * tol or abs(phi[j] - phi[0] - 2.0 * np.pi / n) > 1e-6:
+        raise MeshError(f"mesh '{name}': the waterline is not symmetric under the rotation by 360/{n} degrees "
+                        "about the z axis")
+    return np.concatenate([poly[:j], target[None, :]])
+
+
+def _fan_rings(chain: np.ndarray, n_r: int) -> np.ndarray:
+    """Panels (m, 4, 3) on z = 0, normal +z, covering the fan of triangles (origin, w_k, w_k+1):
+    each cut into n_r rings at the fractions t = i / n_r of the way out, the first a triangle."""
+    t = np.linspace(0.0, 1.0, n_r + 1)
+    panels = []
+    for a, b in zip(chain[:-1], chain[1:]):
+        panels.append([np.zeros(2), t[1] * a, t[1] * b, t[1] * b])
+        panels += [[t[i] * a, t[i + 1] * a, t[i + 1] * b, t[i] * b] for i in range(1, n_r)]
+    flat = np.array(panels, dtype=float)
+    return np.concatenate([flat, np.zeros(flat.shape[:2] + (1,))], axis=2)
+
+
+def rotational_lid_mesh(hull: Mesh, n: int, *, panel_size: float | None = None,
+                        margin: float | None = None) -> Mesh | None:
+    """A lid on z = 0 with the n-fold rotational symmetry of ``hull`` about the z axis, in block
+    order [L, h L, ..., h^(n-1) L] (h the rotation by 2 pi / n); None for a fully submerged body.
+
+    The sector L covers the fan of triangles from the axis to the waterline edges between a
+    waterline vertex w_0 and its image h w_0, each triangle cut into rings (a triangle at the
+    axis, quadrilaterals outside). The panels at the waterline are one waterline edge wide and
+    about ``panel_size`` deep (by default about square).
+
+    Parameters
+    ----------
+    hull : Mesh
+        Wetted surface cut at z = 0, invariant under the rotation by 2 pi / n about the z axis.
+    n : int
+        The order of the rotation, >= 2.
+    panel_size : float, optional
+        Radial size of the lid panels (m); default: the mean length of the waterline edges. (The
+        1.5 x of :func:`lid_mesh` leaves, with its margin, a wider strip uncovered: on a
+        500-panel hemisphere the heave Haskind residual at K a = 4.4 grows from 2.6 % to 3.0 %.)
+    margin : float, optional
+        Lid panels whose centre is closer than this to the waterline are left out (m); default:
+        ``panel_size`` (see :func:`lid_mesh`): the outer ring.
+
+    Raises
+    ------
+    MeshError
+        If the lid cannot have the symmetry: several waterlines, or one that passes through the
+        axis, is not star-shaped about it or not invariant under the rotation.
+    """
+    loops = waterline_loops(hull)
+    if not loops:
+        return None
+    if len(loops) != 1:
+        raise MeshError(f"mesh '{hull.name}' has {len(loops)} waterlines: a rotation-symmetric lid needs a single "
+                        "waterline around the z axis")
+    poly = loops[0] if _signed_area(loops[0]) > 0 else loops[0][::-1]
+    chain = _sector_chain(poly, int(n), hull.name)
+    if panel_size is None:
+        panel_size = float(np.mean(np.linalg.norm(np.roll(poly, -1, axis=0) - poly, axis=1)))
+    if margin is None:
+        margin = panel_size
+    n_r = max(1, int(round(float(np.mean(np.hypot(chain[:, 0], chain[:, 1]))) / panel_size)))
+    sector = _fan_rings(chain, n_r)
+    if margin > 0:
+        centers = Mesh.from_panels(sector).centers[:, :2]
+        sector = sector[_distance_to_polygon(centers, poly) >= margin]
+    if len(sector) == 0:
+        return None
+    one = Mesh.from_panels(sector, name=f"{hull.name}_lid")
+    blocks = [one.rotated_z(2.0 * np.pi * p / n).corners for p in range(int(n))]
+    return Mesh.from_panels(np.concatenate(blocks), name=f"{hull.name}_lid")
 
 
 def lowest_irregular_wavenumber(hull: Mesh) -> float:

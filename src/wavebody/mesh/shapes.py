@@ -10,7 +10,11 @@ the waterline vertices are exactly at z = 0.
 
 The grids are symmetric about the vertical planes x = x_c and y = y_c through the body's centre
 (azimuthal counts are multiples of 4), so a body centred on the z axis has x = 0 and y = 0 as
-mirror planes.
+mirror planes. Rotational symmetry about the vertical axis (:mod:`wavebody.bem.symmetry`): the
+sphere's latitude-longitude grid, with triangles at the poles, is n-fold symmetric with n its
+azimuthal count; the cylinder's side is n_theta-fold, but its default disks (a square core) only
+4-fold: ``disk="polar"`` gives disks of rings with triangles at the centre, and the whole
+cylinder n_theta-fold symmetry.
 
 Clustering
 ----------
@@ -52,6 +56,7 @@ MIN_PANELS = 20
 _BETA = 0.7  # weight of the cosine law in the clustered spacing
 _CORNER_ASPECT = 3.7  # azimuthal / mean axial panel size of a clustered floating cylinder
 _CORE = 0.5  # half-side of the square core of a disk, as a fraction of the radius
+_DISKS = ("square", "polar")  # the meshes of a cylinder's end disks
 
 
 # ====================================================================== public shapes
@@ -138,6 +143,7 @@ def vertical_cylinder(
     bottom: bool = True,
     clustering: bool = False,
     preserve_area: bool = True,
+    disk: str = "square",
 ) -> Mesh:
     """The immersed part of an upright circular cylinder (axis along z).
 
@@ -146,8 +152,9 @@ def vertical_cylinder(
     axis position x, y and may have a third component only if it equals -draft / 2). The side is
     an n_theta x n_z grid of quadrilaterals, with a node row at z = 0 when the cylinder pierces
     the surface. The bottom (and, for a submerged cylinder, the top) is a disk made of a square
-    core of quadrilaterals surrounded by rings that blend the square into the circle; its rim
-    nodes are those of the side. n_theta is a multiple of 4.
+    core of quadrilaterals surrounded by rings that blend the square into the circle (``disk =
+    "square"``), or of n_theta sectors cut into rings, triangles at the centre (``disk =
+    "polar"``); its rim nodes are those of the side. n_theta is a multiple of 4.
 
     Parameters
     ----------
@@ -171,6 +178,11 @@ def vertical_cylinder(
         n-sided cross-section has exactly the area pi a^2 (exact volume and waterplane area,
         second moments within O(n^-4)); ``False`` puts them on the circle of radius a (an
         inscribed polygon, whose area is short by O(n^-2)).
+    disk : {"square", "polar"}
+        Mesh of the end disks: a square core with blending rings (the default; the cylinder then
+        has only a 4-fold rotational symmetry about its axis), or polar rings with n_theta
+        panels each (n_theta-fold symmetry, for :mod:`wavebody.bem.symmetry`; the panels at the
+        centre are thin triangles).
 
     Returns
     -------
@@ -187,6 +199,9 @@ def vertical_cylinder(
     n_target = _panel_count(panels)
     bottom = _flag("bottom", bottom)
     clustering = _flag("clustering", clustering)
+    if disk not in _DISKS:
+        raise CaseError(f"vertical_cylinder: 'disk' must be one of {', '.join(map(repr, _DISKS))}, got {disk!r}")
+    polar = disk == "polar"
     if (length is None) == (draft is None):
         raise CaseError(
             "vertical_cylinder: give exactly one of 'length' (with 'center') and 'draft', "
@@ -218,7 +233,8 @@ def vertical_cylinder(
     height = z_top - z_bot
     top = not pierces
 
-    gap = 0.5 * (1.0 - _CORE + 1.0 - _CORE * math.sqrt(2.0)) * a  # mean core-to-rim distance
+    # radial extent of the disk rings: the mean core-to-rim distance, or the radius (polar)
+    gap = a if polar else 0.5 * (1.0 - _CORE + 1.0 - _CORE * math.sqrt(2.0)) * a
 
     # A floating cylinder with its bottom, clustered: the bottom corner dominates the error. Both
     # sides of it are packed with the full cosine law (side toward the corner only, bottom rings
@@ -236,8 +252,8 @@ def vertical_cylinder(
 
     def count(g: tuple[int, ...]) -> int:
         m, n_z, n_r = g
-        disk = m * m + 4 * m * n_r
-        return 4 * m * n_z + disk * (int(bottom) + int(top))
+        disk_panels = 4 * m * n_r if polar else m * m + 4 * m * n_r
+        return 4 * m * n_z + disk_panels * (int(bottom) + int(top))
 
     area = 2.0 * math.pi * a * height + math.pi * a * a * (int(bottom) + int(top))
     m, n_z, n_r = _best_grid(ideal, (2, 1, 1), count, area, n_target)
@@ -256,10 +272,11 @@ def vertical_cylinder(
     side[..., 1] = y + a * ring_y[:, None]
     side[..., 2] = zs[None, :]
     parts = [_grid_panels(side)]
+    make_disk = _polar_disk if polar else _disk
     if bottom:
-        parts.append(_flip(_disk(a, m, n_r, (x, y, z_bot), clustering, beta=1.0 if corner else _BETA)))
+        parts.append(_flip(make_disk(a, m, n_r, (x, y, z_bot), clustering, beta=1.0 if corner else _BETA)))
     if top:
-        parts.append(_disk(a, m, n_r, (x, y, z_top), clustering))
+        parts.append(make_disk(a, m, n_r, (x, y, z_top), clustering))
     return _finish(parts, name="vertical_cylinder", pierces=pierces)
 
 
@@ -408,6 +425,21 @@ def _disk(a: float, m: int, n_r: int, center: tuple[float, float, float], cluste
     ring[..., 1] = y + ring_xy[..., 1]
     ring[..., 2] = z
     return np.concatenate([_grid_panels(core), _grid_panels(ring)])
+
+
+def _polar_disk(a: float, m: int, n_r: int, center: tuple[float, float, float], clustering: bool,
+                beta: float = _BETA) -> np.ndarray:
+    """Panels (n, 4, 3) of a horizontal disk with normal +z: 4 m sectors (the rim nodes of
+    :func:`_circle`) cut by n_r rings, the inner ones triangles meeting at the centre; the ring
+    radii are uniform or packed toward the rim as the square disk's rings."""
+    x, y, z = center
+    rim_x, rim_y = _circle(4 * m)
+    s = a * _spacing(n_r, start=False, end=clustering, beta=beta)
+    ring = np.empty((n_r + 1, 4 * m + 1, 3))  # [ring, azimuth]: d/ds x d/dk = +z
+    ring[..., 0] = x + s[:, None] * rim_x[None, :]
+    ring[..., 1] = y + s[:, None] * rim_y[None, :]
+    ring[..., 2] = z
+    return _grid_panels(ring)
 
 
 def _grid_panels(points: np.ndarray) -> np.ndarray:
