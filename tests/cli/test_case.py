@@ -130,8 +130,10 @@ BAD_CASES = [
      '[solver] symmetry = ["xy"]: must be "auto", "none", or a list of mirror planes among "xz", "yz"'),
     (BASE + "[solver]\nsymetry = \"auto\"\n",
      "[solver] unknown key 'symetry' (allowed: formulation, irregular_frequency_removal, symmetry, scheduler, "
-     "processes); "
+     "processes, linear_solver); "
      "did you mean 'symmetry'?"),
+    (BASE + '[solver]\nlinear_solver = "gmress"\n',
+     "[solver] linear_solver = \"gmress\": must be one of: auto, lu, gmres; did you mean 'gmres'?"),
     (BASE + '[output]\nformats = ["hdf5"]\n',
      '[output] formats = ["hdf5"]: unknown format "hdf5" (allowed: netcdf, wamit, csv)'),
     (BASE + '[output]\nformats = ["netCDF"]\n', "did you mean 'netcdf'?"),
@@ -206,6 +208,7 @@ length_scale = 2.0
 formulation = "source"
 irregular_frequency_removal = false
 symmetry = ["yz", "xz"]
+linear_solver = "gmres"
 
 [output]
 directory = "out/run1"
@@ -216,6 +219,7 @@ plots = true
     assert case.environment.depth == 20.0 and isinstance(case.environment.depth, float)
     assert case.body.mesh == tmp_path / "meshes" / "hull.gdf"
     assert case.body.mass == "displaced"
+    assert case.solver.linear_solver == "gmres"
     assert case.body.center_of_mass == (0.0, 0.0, -0.5)
     assert case.body.effective_rotation_center == (0.0, 0.0, -0.5)
     assert case.body.inertia == ((1.0, 0.0, 0.0), (0.0, 2.0, 0.0), (0.0, 0.0, 3.0))

@@ -166,7 +166,7 @@ def test_scheduler_and_processes_keys():
     ('processes = 2\nscheduler = "tcp://h:1"\n', "[solver] give either 'scheduler' (a dask cluster) or 'processes' "
                                                  "(local processes), not both"),
     ("procesess = 2\n", "unknown key 'procesess' (allowed: formulation, irregular_frequency_removal, symmetry, "
-                        "scheduler, processes); did you mean 'processes'?"),
+                        "scheduler, processes, linear_solver); did you mean 'processes'?"),
 ])
 def test_bad_sweep_keys(text, message):
     with pytest.raises(CaseError) as info:

@@ -274,7 +274,7 @@ def _cli_singular(ctx: Ctx) -> list[str]:
         m[1] = m[0]
         return real(m, rhs, label=label)
 
-    ctx.monkeypatch.setattr("wavebody.bem.solver.factor_and_solve", singular)
+    ctx.monkeypatch.setattr("wavebody.bem.linear.factor_and_solve", singular)
     return write_case(ctx, body='mesh = { shape = "sphere", radius = 1.0, center = [0, 0, -2], panels = 60 }',
                       waves="omega = [inf]")
 
@@ -288,7 +288,7 @@ def _cli_nan(ctx: Ctx) -> list[str]:
         b[3, 0] = np.nan
         return real(matrix, b, label=label)
 
-    ctx.monkeypatch.setattr("wavebody.bem.solver.factor_and_solve", poisoned)
+    ctx.monkeypatch.setattr("wavebody.bem.linear.factor_and_solve", poisoned)
     return write_case(ctx, body='mesh = { shape = "sphere", radius = 1.0, center = [0, 0, -2], panels = 60 }',
                       waves="omega = [inf]")
 

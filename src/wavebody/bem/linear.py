@@ -129,13 +129,13 @@ def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") ->
 
 
 def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method: str = "auto",
-                 rtol: float | np.ndarray = DEFAULT_RTOL, shift: float = 0.0) -> np.ndarray:
-    """Solve ``(matrix + shift I) @ x = rhs`` by LU or GMRES, chosen by size; ``matrix`` is kept.
+                 rtol: float | np.ndarray = DEFAULT_RTOL, shift: float = 0.0, overwrite: bool = False) -> np.ndarray:
+    """Solve ``(matrix + shift I) @ x = rhs`` by LU or GMRES, chosen by size.
 
     Parameters
     ----------
     matrix : (n, n) float or complex array
-        The system matrix (not modified: the LU works on a copy).
+        The system matrix: kept unless ``overwrite`` (the LU then factors it in place).
     rhs : (n,) or (n, m) array
         Right-hand sides.
     label : str
@@ -146,6 +146,8 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
         Relative residual per column at which GMRES stops (ignored by the LU).
     shift : float
         Added to the diagonal (the 1/2 of a second-kind equation).
+    overwrite : bool
+        Allow the LU to overwrite ``matrix`` (saves a copy when the caller does not need it).
 
     Returns
     -------
@@ -163,7 +165,7 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
     b = np.asarray(rhs)
 
     def lu(columns):
-        full = a.astype(np.result_type(a.dtype, np.float64), copy=True)
+        full = a if overwrite and a.dtype.kind in "fc" else a.astype(np.result_type(a.dtype, np.float64), copy=True)
         if shift != 0.0:
             full[np.diag_indices(full.shape[0])] += shift
         return factor_and_solve(full, columns, label=label)

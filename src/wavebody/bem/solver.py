@@ -23,9 +23,9 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from wavebody.bem.linear import factor_and_solve
+from wavebody.bem.linear import DEFAULT_RTOL, METHODS as LINEAR_SOLVERS, solve_system
 from wavebody.bem.panels import PanelArrays, generalized_normals, DOF_INDEX
-from wavebody.bem.rankine_matrices import rankine_influence, rankine_matrices
+from wavebody.bem.rankine_matrices import rankine_influence
 from wavebody.bem.results import DOF_NAMES, RawResults
 from wavebody.bem.symmetry import Planes, Rotation, resolve_symmetry
 from wavebody.checks.preflight import preflight
@@ -45,6 +45,8 @@ LID_SAFETY = 0.9
 # direct excitation differ by more than this (otherwise the plain equation is kept: the lid's
 # discrete interior identity costs a few tenths of a per cent near the waterline).
 HASKIND_LID_RTOL = 5e-3
+# GMRES tolerance of the extra headings of Newman's relation (a diagnostic checked to 0.5 %)
+DIAGNOSTIC_RTOL = 1e-7
 # ... and always within this relative distance of an estimated irregular wavenumber.
 LID_BAND = 0.08
 
@@ -57,14 +59,13 @@ def newman_headings(k: float, radius: float) -> np.ndarray:
     return np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
 
 
-def _potentials(formulation: str, s: np.ndarray, x: np.ndarray, vn: np.ndarray, label: str) -> np.ndarray:
-    """Panel potentials for the Neumann data ``vn`` (n, m)."""
-    n = s.shape[0]
-    a = x.copy()
-    a[np.diag_indices(n)] += 0.5
+def _potentials(formulation: str, s: np.ndarray, x: np.ndarray, vn: np.ndarray, label: str,
+                method: str = "auto", rtol: float | np.ndarray = DEFAULT_RTOL) -> np.ndarray:
+    """Panel potentials for the Neumann data ``vn`` (n, m); ``s`` and ``x`` are kept."""
     if formulation == "direct":
-        return factor_and_solve(a, s @ vn, label=label)
-    sigma = factor_and_solve(a, vn.astype(a.dtype), label=label)
+        return solve_system(x, s @ vn, label=label, method=method, rtol=rtol, shift=0.5)
+    sigma = solve_system(x, vn.astype(np.result_type(x.dtype, vn.dtype)), label=label, method=method, rtol=rtol,
+                         shift=0.5)
     return s @ sigma
 
 
@@ -89,17 +90,28 @@ class _Block:
         self.parts = None  # (S0, S1, X0, X1): the source and its free-surface image, if kept
         args = (field.centers, field.normals, src.centers, src.normals, src.corners, src.radii, src.qpoints,
                 src.qweights)
-        if rankine is None:
+        owned = rankine is None  # the sums below may then be formed in place (memory: N^2 floats each)
+        if owned:
             s_a, x_a = rankine_influence(*args, False, 0.0, want_d)
             s_b, x_b = rankine_influence(*args, True, 0.0, want_d)
-            rankine = (s_a + s_b, x_a + x_b)
             if keep_parts:
                 self.parts = (s_a, s_b, x_a, x_b)
+                rankine = (s_a + s_b, x_a + x_b)
+            else:
+                s_a += s_b
+                x_a += x_b
+                del s_b, x_b
+                rankine = (s_a, x_a)
         s_r, x_r = rankine
         if self.finite:
             s_c, x_c = rankine_influence(*args, True, -float(water_depth), want_d)
-            s_r = s_r + s_c
-            x_r = x_r + x_c
+            if owned:
+                s_r += s_c
+                x_r += x_c
+            else:
+                s_r = s_r + s_c
+                x_r = x_r + x_c
+            del s_c, x_c
         self.s_rankine, self.x_rankine = s_r, x_r
 
     def matrices(self, k: float, tab, ftab):
@@ -235,7 +247,8 @@ def _symmetric_lid(mesh: Mesh, work: Mesh, lid: Mesh | None, sym: Planes | Rotat
 
 
 def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.ndarray, big_k: float,
-                         label: str) -> tuple[np.ndarray, np.ndarray]:
+                         label: str, method: str = "auto",
+                         rtol: float | np.ndarray = DEFAULT_RTOL) -> tuple[np.ndarray, np.ndarray]:
     """Hull potentials phi and the lid's auxiliary potential psi from the extended integral equation.
 
     Lee, Newman & Zhu (1996), WAMIT's IRR = 1: the interior waterplane L (z = 0 inside the
@@ -270,7 +283,7 @@ def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.
     bottom = np.concatenate([x_ls, big_k * s_ll - np.eye(m)], axis=1)
     matrix = np.concatenate([top, bottom], axis=0)
     rhs = np.concatenate([s @ vn, s_ls @ vn], axis=0)
-    solution = factor_and_solve(matrix, rhs, label=label)
+    solution = solve_system(matrix, rhs, label=label, method=method, rtol=rtol, overwrite=True)
     return solution[:n], big_k * solution[n:]
 
 
@@ -305,7 +318,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
           dofs: Sequence[str] = DOF_NAMES, formulation: str = "direct", irregular_frequency_removal: bool = True,
           lid: Mesh | None = None, progress: bool = False, diagnostics: bool = True,
           check: bool = True, kochin_theta: Sequence[float] | None = None,
-          symmetry: str | Sequence[str] = "auto",
+          symmetry: str | Sequence[str] = "auto", linear_solver: str = "auto",
           on_frequency: Callable[[int, Callable[[], RawResults]], None] | None = None) -> RawResults:
     """Added mass, damping and excitation of a rigid body for a sweep of frequencies.
 
@@ -355,6 +368,12 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         those of the full system to rounding. With a rotation the lid is built from one sector
         too; when that is impossible (several waterlines, a waterline not around the axis) the
         solve falls back to the planes or to none (logged at INFO).
+    linear_solver : {"auto", "lu", "gmres"}
+        How each system is solved: ``"lu"`` factors it (LAPACK), ``"gmres"`` iterates on all
+        right-hand sides at once (:mod:`wavebody.bem.iterative`: residual below 1e-9 for the
+        loads, 1e-7 for the extra headings of Newman's relation; any column not converged in 80
+        iterations is solved by the LU), ``"auto"`` takes GMRES from
+        :data:`wavebody.bem.linear.ITERATIVE_MIN_UNKNOWNS` unknowns per system up.
     on_frequency : callable, optional
         Called as ``on_frequency(i, results)`` as soon as frequency ``i`` is solved, ``results``
         a function without arguments that returns the :class:`RawResults` so far (the entries
@@ -377,6 +396,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
 
     if formulation not in FORMULATIONS:
         raise SolverError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
+    if linear_solver not in LINEAR_SOLVERS:
+        raise SolverError(f"linear_solver must be one of {LINEAR_SOLVERS}, got {linear_solver!r}")
     water_depth = float(water_depth)
     finite = np.isfinite(water_depth)
     if not water_depth > 0:
@@ -422,17 +443,20 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     p = PanelArrays.from_mesh(mesh)
     nrm = generalized_normals(p, rotation_center, dofs)
     want_d = formulation == "direct"
-    s0 = None
+    estimate = diagnostics and k_top >= k_lid  # the irregular-frequency estimate is wanted
     if sym is not None:
         reduced = PanelArrays.from_mesh(sym.reduced(mesh))
         hull = _SymmetricBlock(reduced, reduced, sym, want_d, water_depth, keep_parts=limits)
     else:
-        s0, s1, x0, x1 = rankine_matrices(p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights, want_d)
-        hull = _Block(p, p, want_d, water_depth, rankine=(s0 + s1, x0 + x1), pair_symmetric=True)
+        # the Rankine parts apart (N^2 floats each) only for the limits or the irregular estimate
+        hull = _Block(p, p, want_d, water_depth, keep_parts=limits or (estimate and not finite),
+                      pair_symmetric=True)
     irregular = np.zeros(0)
-    if diagnostics and k_top >= k_lid:
+    if estimate:
         irregular = irregular_wavenumbers(mesh, water_depth=water_depth, k_max=1.2 * k_top,
-                                          hull_sources=None if finite else s0)
+                                          hull_sources=hull.parts[0] if sym is None and not finite else None)
+    if sym is None and not limits:
+        hull.parts = None
     lid_panels = None
     if use_lid and lid is not None:
         lid_panels = PanelArrays.from_mesh(lid)
@@ -498,12 +522,13 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         if w == 0.0 or np.isinf(w):
             sign = 1.0 if w == 0.0 else -1.0
             if sym is not None:
-                phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label),
+                phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label, linear_solver),
                                    hull.limit_matrices(sign), nrm, sym)
             else:
+                s0, s1, x0, x1 = hull.parts
                 s = -(s0 + sign * s1) / (4 * np.pi)
                 x = -(x0 + sign * x1) / (4 * np.pi)
-                phi = _potentials(formulation, s, x, nrm, label)
+                phi = _potentials(formulation, s, x, nrm, label, linear_solver)
             added[iw] = -rho * (weighted.T @ phi)
             if on_frequency is not None:
                 on_frequency(iw, pack)
@@ -522,7 +547,10 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         phi_inc = np.stack([incident_potential(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
         phi_inc_mean = np.einsum("bnq,nq->bn", phi_inc, p.qweights) / p.areas[None, :]
         rhs = np.concatenate([nrm.astype(complex), -dphi_dn.T], axis=1)
-        phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label), mats, rhs, sym)
+        # tolerance per column: the loads' columns, then Newman's extra headings
+        rtol = np.concatenate([np.full(nd + nb, DEFAULT_RTOL), np.full(extra.size, DIAGNOSTIC_RTOL)])
+        phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label, linear_solver, rtol), mats, rhs,
+                           sym)
         loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
         mu = None
         near = bool(np.any(np.abs(big_k - irregular) <= LID_BAND * irregular))
@@ -530,7 +558,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             # near an irregular frequency: solve again with the lid (extended integral equation)
             lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in blocks.items()}
             per_part = [(s, x, {key: m[c] for key, m in lid_mats.items()}) for c, (s, x) in enumerate(mats)]
-            phi, mu = _split_solve(lambda s, x, lb, v: _potentials_with_lid(s, x, lb, v, big_k, label), per_part, rhs,
+            phi, mu = _split_solve(lambda s, x, lb, v: _potentials_with_lid(s, x, lb, v, big_k, label, linear_solver, rtol), per_part, rhs,
                                    sym)
             loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
             lid_used[iw] = True

@@ -166,6 +166,8 @@ class SolverOptions:
     processes : int or None
         Without a scheduler: the number of local processes sharing the sweep (their numba and
         BLAS threads share the cores); None or 1: this process only.
+    linear_solver : {"auto", "lu", "gmres"}
+        Dense LU, GMRES on all right-hand sides, or by size (see :func:`wavebody.bem.solver.solve`).
     """
 
     formulation: str = "direct"
@@ -173,6 +175,7 @@ class SolverOptions:
     symmetry: str | tuple[str, ...] = "auto"
     scheduler: str | None = None
     processes: int | None = None
+    linear_solver: str = "auto"
 
 
 @dataclass(frozen=True)
@@ -220,7 +223,8 @@ _SECTIONS: dict[str, tuple[str, ...]] = {
     "body": ("mesh", "mass", "center_of_mass", "rotation_center", "inertia", "radii_of_gyration", "dofs",
              "free_floating", "external_mass", "external_damping", "external_stiffness"),
     "waves": ("omega", "period", "nu", "directions", "length_scale"),
-    "solver": ("formulation", "irregular_frequency_removal", "symmetry", "scheduler", "processes"),
+    "solver": ("formulation", "irregular_frequency_removal", "symmetry", "scheduler", "processes",
+               "linear_solver"),
     "output": ("directory", "formats", "plots"),
 }
 _REQUIRED_SECTIONS = ("body", "waves")
@@ -232,6 +236,7 @@ _SHAPES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "box": (("size",), ("center", "panels", "clustering")),
 }
 _FORMULATIONS = ("direct", "source")
+_LINEAR_SOLVERS = ("auto", "lu", "gmres")
 _FORMATS = ("netcdf", "wamit", "csv")
 _PLANES = ("xz", "yz")
 _DISKS = ("square", "polar")
@@ -665,8 +670,12 @@ def _solver(source: str, table: Mapping[str, Any]) -> SolverOptions:
     if scheduler is not None and processes is not None:
         raise CaseError(f"{source}: [solver] give either 'scheduler' (a dask cluster) or 'processes' (local "
                         f"processes), not both")
+    linear_solver = table.get("linear_solver", opts.linear_solver)
+    if linear_solver not in _LINEAR_SOLVERS:
+        hint = _suggest(linear_solver, _LINEAR_SOLVERS) if isinstance(linear_solver, str) else ""
+        raise ctx.bad("linear_solver", linear_solver, f"must be one of: {', '.join(_LINEAR_SOLVERS)}{hint}")
     return SolverOptions(formulation=formulation, irregular_frequency_removal=ifr, symmetry=symmetry,
-                         scheduler=scheduler, processes=processes)
+                         scheduler=scheduler, processes=processes, linear_solver=linear_solver)
 
 
 def _output(source: str, table: Mapping[str, Any], base_dir: Path) -> Output:

@@ -174,7 +174,7 @@ def _solve_kwargs(case: Case, *, log_ignored: bool = True) -> dict:
     )
     accepted = inspect.signature(solve).parameters
     optional = {"irregular_frequency_removal": case.solver.irregular_frequency_removal,
-                "symmetry": case.solver.symmetry}
+                "symmetry": case.solver.symmetry, "linear_solver": case.solver.linear_solver}
     for name, value in optional.items():
         if name in accepted:
             kwargs[name] = value

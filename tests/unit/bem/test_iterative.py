@@ -119,3 +119,25 @@ def test_shift_is_added_to_the_diagonal_and_the_matrix_is_kept():
         x = solve_system(d, b, method=method, shift=0.5, rtol=1e-12)
         assert np.abs(x - ref).max() < 1e-9 * np.abs(ref).max(), method
         assert np.array_equal(d, keep), method
+
+
+@pytest.mark.parametrize("depth", [np.inf, 2.0])
+def test_solver_with_gmres_equals_the_lu_solve(depth):
+    """Loads, diagnostics and the lid frequency (extended system) agree between the two solves."""
+    from wavebody.bem.solver import solve
+    from wavebody.mesh.shapes import vertical_cylinder
+
+    mesh = vertical_cylinder(1.0, draft=0.5, panels=300, clustering=True)
+    omega = np.sqrt(np.array([1.0, 2.9]) * 9.81)  # nu = 2.9: the heave irregular frequency, lid used
+    common = dict(omega=omega, wave_direction=[0.5], water_depth=depth, rotation_center=(0.1, 0.0, -0.1),
+                  symmetry="none", check=False)
+    lu = solve(mesh, linear_solver="lu", **common)
+    it = solve(mesh, linear_solver="gmres", **common)
+    assert lu.lid_used[1] and it.lid_used[1]
+    for name in ("added_mass", "radiation_damping", "froude_krylov_force", "diffraction_force",
+                 "haskind_excitation_force", "far_field_damping"):
+        a, b = getattr(lu, name), getattr(it, name)
+        assert np.abs(a - b).max() <= 1e-7 * np.abs(a).max(), name
+    assert np.abs(lu.newman_damping - it.newman_damping).max() <= 1e-5 * np.abs(lu.newman_damping).max()
+    with pytest.raises(SolverError, match="linear_solver must be one of"):
+        solve(mesh, linear_solver="qr", **common)
