@@ -1,7 +1,7 @@
 """Figures of the irregular-frequency issue: Garrison's cylinder with and without the lid, and the
 hemisphere's residuals.
 
-    python tools/irregular_frequencies.py cylinder --panels 2400 [--deep]
+    python tools/irregular_frequencies.py cylinder --panels 2400 [--deep] [--disk polar] [--lid-only]
     python tools/irregular_frequencies.py hemisphere --panels 1936
 
 The cylinder (radius 1, draft 0.5, h = 10) is compared with the semi-analytical oracle of the
@@ -38,14 +38,14 @@ def _oracle():
     return module.radiation_coefficients
 
 
-def cylinder(panels: int, depth: float, deep: bool = False) -> None:
+def cylinder(panels: int, depth: float, deep: bool = False, disk: str = "square", lid_only: bool = False) -> None:
     coefficients = _oracle()
-    mesh = vertical_cylinder(1.0, draft=0.5, panels=panels, clustering=True)
+    mesh = vertical_cylinder(1.0, draft=0.5, panels=panels, clustering=True, disk=disk)
     omega = np.sqrt(np.asarray(NU_CYL) * G)
     refs = [coefficients(1.0, 0.5, depth, w, rho=RHO, g=G) for w in omega]
     floor55 = 0.1 * max(coefficients(1.0, 0.5, depth, np.sqrt(nu * G), rho=RHO, g=G)["B55"]
                         for nu in np.linspace(0.1, 3.0, 12))
-    for removal in (False, True):
+    for removal in ((True,) if lid_only else (False, True)):
         t0 = time.perf_counter()
         res = solve(mesh, omega=omega, rho=RHO, g=G, water_depth=np.inf if deep else depth,
                     dofs=("Surge", "Heave", "Pitch"),
@@ -94,11 +94,14 @@ def main() -> None:
     parser.add_argument("case", choices=("cylinder", "hemisphere"))
     parser.add_argument("--panels", type=int, default=2400)
     parser.add_argument("--depth", type=float, default=10.0)
+    parser.add_argument("--disk", choices=("square", "polar"), default="square",
+                        help="the cylinder's bottom disk: square core (4-fold) or polar rings (n-fold rotation)")
+    parser.add_argument("--lid-only", action="store_true", help="the cylinder with the lid only")
     parser.add_argument("--deep", action="store_true",
                         help="solve in deep water (kh > 27 over the band: the same to 1e-10) against the oracle at --depth")
     args = parser.parse_args()
     if args.case == "cylinder":
-        cylinder(args.panels, args.depth, args.deep)
+        cylinder(args.panels, args.depth, args.deep, args.disk, args.lid_only)
     else:
         hemisphere_residuals(args.panels)
 

@@ -45,6 +45,9 @@ LID_SAFETY = 0.9
 # direct excitation differ by more than this (otherwise the plain equation is kept: the lid's
 # discrete interior identity costs a few tenths of a per cent near the waterline).
 HASKIND_LID_RTOL = 5e-3
+# Systems below this many unknowns (the blocks of a symmetric solve) are solved with one BLAS
+# thread each, several at a time.
+SMALL_SYSTEM = 600
 # GMRES tolerance of the extra headings of Newman's relation (a diagnostic checked to 0.5 %)
 DIAGNOSTIC_RTOL = 1e-7
 # ... and always within this relative distance of an estimated irregular wavenumber.
@@ -205,10 +208,31 @@ def _split_solve(solver, parts_matrices, rhs: np.ndarray, sym: Planes | Rotation
         out = sym.join(values)
         return out.real.copy() if real and np.iscomplexobj(out) else out
 
-    results = [solver(*m, v) for m, v in zip(parts_matrices, sym.split(rhs))]
+    parts = list(zip(parts_matrices, sym.split(rhs)))
+    if rhs.shape[0] // len(parts) < SMALL_SYSTEM:
+        results = _small_systems(solver, parts)
+    else:
+        results = [solver(*m, v) for m, v in parts]
     if isinstance(results[0], tuple):
         return tuple(joined([r[k] for r in results]) for k in range(len(results[0])))
     return joined(results)
+
+
+def _small_systems(solver, parts) -> list:
+    """``solver(*matrices, rhs)`` for every part: each with one BLAS thread, the parts shared out
+    over the numba threads. (Multi-threaded BLAS on a system of a few hundred unknowns spends
+    milliseconds synchronising its threads: on a 256-sector hemisphere, 40 times the work.)"""
+    from concurrent.futures import ThreadPoolExecutor
+
+    import numba
+    from threadpoolctl import threadpool_limits
+
+    workers = max(1, min(int(numba.get_num_threads()), len(parts)))
+    with threadpool_limits(limits=1, user_api="blas"):
+        if workers == 1:
+            return [solver(*m, v) for m, v in parts]
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            return list(pool.map(lambda part: solver(*part[0], part[1]), parts))
 
 
 def _symmetric_lid(mesh: Mesh, work: Mesh, lid: Mesh | None, sym: Planes | Rotation | None):

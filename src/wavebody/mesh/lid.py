@@ -22,6 +22,11 @@ from wavebody.mesh.clipping import waterline_segments
 from wavebody.mesh.mesh import Mesh
 
 
+#: Growth of the polar lid's ring widths from the waterline inward, and their largest width in
+#: units of the waterline panel size.
+RING_GROWTH = 1.25
+RING_CAP = 4.0
+
 def waterline_loops(mesh: Mesh, *, decimals: int = 9) -> list[np.ndarray]:
     """The closed waterlines of a wetted hull, each as an (n, 2) array of x, y vertices (m)."""
     seg = waterline_segments(mesh)
@@ -225,10 +230,24 @@ def _sector_chain(poly: np.ndarray, n: int, name: str) -> np.ndarray:
     return np.concatenate([poly[:j], target[None, :]])
 
 
-def _fan_rings(chain: np.ndarray, n_r: int) -> np.ndarray:
+def _ring_fractions(radius: float, size: float, growth: float = RING_GROWTH, cap: float = RING_CAP) -> np.ndarray:
+    """Fractions 0 = t_0 < ... < t_m = 1 of the way out from the axis to a waterline at ``radius``:
+    the outermost ring ``size`` wide, each ring inward ``growth`` times wider, up to ``cap`` x
+    ``size`` (the lid needs its finest panels at the waterline, where the hull's are)."""
+    widths = []
+    total, w = 0.0, size
+    while total < radius:
+        widths.append(w)
+        total += w
+        w = min(w * growth, cap * size)
+    widths = np.array(widths) * (radius / total)  # scaled to fit exactly
+    return np.concatenate([[0.0], np.cumsum(widths[::-1])]) / radius
+
+
+def _fan_rings(chain: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Panels (m, 4, 3) on z = 0, normal +z, covering the fan of triangles (origin, w_k, w_k+1):
-    each cut into n_r rings at the fractions t = i / n_r of the way out, the first a triangle."""
-    t = np.linspace(0.0, 1.0, n_r + 1)
+    each cut into rings at the fractions ``t`` of the way out, the first a triangle."""
+    n_r = t.size - 1
     panels = []
     for a, b in zip(chain[:-1], chain[1:]):
         panels.append([np.zeros(2), t[1] * a, t[1] * b, t[1] * b])
@@ -245,7 +264,8 @@ def rotational_lid_mesh(hull: Mesh, n: int, *, panel_size: float | None = None,
     The sector L covers the fan of triangles from the axis to the waterline edges between a
     waterline vertex w_0 and its image h w_0, each triangle cut into rings (a triangle at the
     axis, quadrilaterals outside). The panels at the waterline are one waterline edge wide and
-    about ``panel_size`` deep (by default about square).
+    about ``panel_size`` deep (by default about square); inward the rings widen by
+    :data:`RING_GROWTH` per ring up to :data:`RING_CAP` x ``panel_size``.
 
     Parameters
     ----------
@@ -279,8 +299,7 @@ def rotational_lid_mesh(hull: Mesh, n: int, *, panel_size: float | None = None,
         panel_size = float(np.mean(np.linalg.norm(np.roll(poly, -1, axis=0) - poly, axis=1)))
     if margin is None:
         margin = panel_size
-    n_r = max(1, int(round(float(np.mean(np.hypot(chain[:, 0], chain[:, 1]))) / panel_size)))
-    sector = _fan_rings(chain, n_r)
+    sector = _fan_rings(chain, _ring_fractions(float(np.mean(np.hypot(chain[:, 0], chain[:, 1]))), panel_size))
     if margin > 0:
         centers = Mesh.from_panels(sector).centers[:, :2]
         sector = sector[_distance_to_polygon(centers, poly) >= margin]
