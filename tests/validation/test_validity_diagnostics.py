@@ -7,11 +7,16 @@ within the floors of the semi-analytical oracle (tests/oracles/truncated_cylinde
 nu in [2.7, 3.1] and [3.8, 4.2]. The solve runs in deep water and the oracle at h = 10: kh > 27
 over both bands, where the two agree to better than 1e-10. Errors are measured as in
 test_truncated_cylinder.py (couplings against sqrt(X11 X55), the small B55 against
-max(|B55|, 0.1 x its peak), whose floor there is 5 %: it is 2-3 % off on this mesh with or without
-the lid, a discretisation error of the sharp-edged body, not of the lid).
+max(|B55|, 0.1 x its peak)). The cylinder has about 6000 panels with polar bottom disks, so that
+the solve uses its rotational symmetry (92 sectors): B55 is within 1.4 % there (2-3 % on 2400
+panels, with or without the lid: a discretisation error of the sharp-edged body, not of the lid).
 
-Figures: ``python tools/irregular_frequencies.py cylinder --panels 2432 --deep`` and
-``python tools/irregular_frequencies.py hemisphere --panels 2000``.
+The hemisphere's residuals are below 0.5 % up to nu = 2.3 on 1936 panels; past the first band
+they converge with the mesh (Newman's relation in heave at nu = 4.2: 1.4 % on 4096 panels,
+0.84 % on 7744, 0.46 % on 16384), so that part is checked on 16384 panels (256 sectors).
+
+Figures: ``python tools/irregular_frequencies.py cylinder --panels 6000 --deep --disk polar`` and
+``python tools/irregular_frequencies.py hemisphere --panels 16000``.
 """
 
 from __future__ import annotations
@@ -39,7 +44,7 @@ ORACLE_DEPTH = 10.0
 
 @pytest.fixture(scope="module")
 def cylinder():
-    return vertical_cylinder(1.0, draft=0.5, panels=2400, clustering=True)
+    return vertical_cylinder(1.0, draft=0.5, panels=6000, clustering=True, disk="polar")
 
 
 @pytest.fixture(scope="module")
@@ -116,9 +121,9 @@ def test_with_the_lid_within_the_floors_of_the_oracle(with_lid, oracle):
     refs, floor55 = oracle
     assert np.all(with_lid.lid_used)
     err = _errors(with_lid, refs, floor55)
-    for key in ("A11", "A33", "A55", "A15", "A51", "B11", "B33", "B15", "B51"):
+    assert with_lid.settings["symmetry"] == ["rotation:92"]
+    for key in ("A11", "A33", "A55", "A15", "A51", "B11", "B33", "B55", "B15", "B51"):
         assert np.max(np.abs(err[key])) < 0.02, f"{key}: {np.round(100 * err[key], 2)} %"
-    assert np.max(np.abs(err["B55"])) < 0.05, f"B55: {np.round(100 * err['B55'], 2)} %"
 
 
 def test_with_the_lid_no_spike_and_nothing_flagged(with_lid, oracle):
@@ -179,14 +184,15 @@ def test_the_command_line_prints_the_flagged_frequencies(tmp_path, capsys):
     assert "estimated irregular frequencies of the hull" in out
 
 
-@pytest.mark.slow
 def test_hemisphere_residuals_below_half_a_percent_past_the_first_band_on_a_finer_mesh():
-    """Between the bands the residuals of the 1936-panel mesh (0.5-0.9 %) are discretisation: on
-    4096 panels they are below 0.4 % at nu = 3.0 and 3.6 (make validate)."""
-    mesh = sphere(1.0, center=(0.0, 0.0, 0.0), panels=4000)
-    nu = np.array([3.0, 3.6])
-    res = solve(mesh, omega=np.sqrt(nu * G), rho=RHO, g=G, dofs=("Surge", "Heave"), check=False)
+    """Past the first band (irregular nu = 2.57, 3.94, 5.23, 5.64), away from the bands: every
+    residual below 0.5 % on 16384 panels (the rotational symmetry makes it a small solve)."""
+    mesh = sphere(1.0, center=(0.0, 0.0, 0.0), panels=16000)
+    nu = np.array([3.0, 3.6, 4.2, 4.6])
+    res = solve(mesh, omega=np.sqrt(nu * G), rho=RHO, g=G, check=False)
+    assert res.settings["symmetry"] == ["rotation:256"]
     diag = diagnostics(res)
-    assert not diag["validity_flag"].any()
+    assert not diag["validity_flag"].any() and not diag["near_irregular_frequency"].any()
+    assert res.lid_used[2]  # nu = 4.2: Haskind and the direct excitation disagreed without it
     for name in ("haskind_residual", "energy_balance_residual", "newman_residual", "reciprocity_residual"):
         assert np.nanmax(diag[name]) < 5e-3, (name, np.round(100 * diag[name], 3))
