@@ -446,9 +446,9 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             raise SolverError("the zero- and infinite-frequency limits are available in deep water only (in finite "
                               "depth the heave added mass grows without bound as omega -> 0)")
 
-    if check:
-        preflight(mesh, omega=omegas, water_depth=water_depth)
     sym = resolve_symmetry(mesh, symmetry)
+    if check:
+        preflight(mesh, omega=omegas, water_depth=water_depth, symmetry_order=sym.order if sym is not None else 1)
     limits = bool(np.any(omegas == 0.0) or np.any(np.isinf(omegas)))
     if lid is not None and formulation != "direct":
         raise SolverError("irregular-frequency removal (a lid) is implemented for the direct formulation only")

@@ -34,8 +34,9 @@ log = logging.getLogger(__name__)
 _ASSEMBLY_S_PER_N2 = 4.0e-7
 _SOLVE_S_PER_N3 = 3.5e-11
 _FINITE_DEPTH_FACTOR = 1.8
-# bytes held at once: Rankine matrices (6 real N x N) and a frequency's complex S, X and LU (3 N x N)
-_BYTES_PER_N2 = 6 * 8 + 3 * 16
+# bytes held at once: the Rankine sums (2 real N x N) and a frequency's complex S, X and the LU's
+# copy (3 N x N); with a symmetry group of order G each of these is G blocks of (N / G)^2
+_BYTES_PER_N2 = 2 * 8 + 3 * 16
 #: Warn when the estimated memory exceeds this fraction of the machine's memory, or the time this.
 MEMORY_FRACTION_WARN = 0.5
 TIME_WARN_S = 3600.0
@@ -48,14 +49,20 @@ def _physical_memory() -> float | None:
         return None
 
 
-def estimate_cost(n_panels: int, n_frequencies: int, *, finite_depth: bool = False) -> tuple[float, float]:
-    """(peak memory in bytes, wall time in seconds) estimated for a sweep on ``n_panels`` panels."""
+def estimate_cost(n_panels: int, n_frequencies: int, *, finite_depth: bool = False,
+                  symmetry_order: int = 1) -> tuple[float, float]:
+    """(peak memory in bytes, wall time in seconds) estimated for a sweep on ``n_panels`` panels
+    solved with a symmetry group of order ``symmetry_order`` (1: none; 2 or 4 mirror planes; n
+    for an n-fold rotation): assembly and memory scale as N^2 / G, the dense solve as N^3 / G^2."""
     n = float(n_panels)
-    per_freq = _ASSEMBLY_S_PER_N2 * n * n * (_FINITE_DEPTH_FACTOR if finite_depth else 1.0) + _SOLVE_S_PER_N3 * n ** 3
-    return _BYTES_PER_N2 * n * n, per_freq * n_frequencies
+    order = max(1, int(symmetry_order))
+    assembly = _ASSEMBLY_S_PER_N2 * n * n / order * (_FINITE_DEPTH_FACTOR if finite_depth else 1.0)
+    per_freq = assembly + _SOLVE_S_PER_N3 * n ** 3 / order ** 2
+    return _BYTES_PER_N2 * n * n / order, per_freq * n_frequencies
 
 
-def preflight_problems(mesh: Mesh, *, omega: Sequence[float], water_depth: float, n_extra: int = 0) -> list[str]:
+def preflight_problems(mesh: Mesh, *, omega: Sequence[float], water_depth: float, n_extra: int = 0,
+                       symmetry_order: int = 1) -> list[str]:
     """The problems found before solving, one sentence each (empty when all is well).
 
     Parameters
@@ -68,6 +75,8 @@ def preflight_problems(mesh: Mesh, *, omega: Sequence[float], water_depth: float
         Depth (m) or ``inf``.
     n_extra : int
         Panels added to the system (a lid), for the memory and time estimate.
+    symmetry_order : int
+        Order of the symmetry group the solve uses (1: none), for the memory and time estimate.
     """
     problems: list[str] = []
     w = np.asarray(omega, dtype=float)
@@ -99,7 +108,8 @@ def preflight_problems(mesh: Mesh, *, omega: Sequence[float], water_depth: float
                 problems.append(
                     f"the body's lowest point is {gap:.3g} m above the sea bed, less than half the largest panel "
                     f"({size:.3g} m): refine the panels near the bed, or let the body stand on it")
-    memory, seconds = estimate_cost(mesh.nb_faces + n_extra, regular.size, finite_depth=bool(np.isfinite(water_depth)))
+    memory, seconds = estimate_cost(mesh.nb_faces + n_extra, regular.size, finite_depth=bool(np.isfinite(water_depth)),
+                                    symmetry_order=symmetry_order)
     total = _physical_memory()
     log.info("estimated peak memory %.3g GB and time %.3g s for %d frequencies on %d panels",
              memory / 1e9, seconds, regular.size, mesh.nb_faces + n_extra)
@@ -112,9 +122,11 @@ def preflight_problems(mesh: Mesh, *, omega: Sequence[float], water_depth: float
     return problems
 
 
-def preflight(mesh: Mesh, *, omega: Sequence[float], water_depth: float, n_extra: int = 0) -> list[str]:
+def preflight(mesh: Mesh, *, omega: Sequence[float], water_depth: float, n_extra: int = 0,
+              symmetry_order: int = 1) -> list[str]:
     """Run :func:`preflight_problems` and issue one grouped :class:`WavebodyWarning` if any."""
-    problems = preflight_problems(mesh, omega=omega, water_depth=water_depth, n_extra=n_extra)
+    problems = preflight_problems(mesh, omega=omega, water_depth=water_depth, n_extra=n_extra,
+                                  symmetry_order=symmetry_order)
     if problems:
         warnings.warn(f"mesh '{mesh.name}', before solving: " + "; ".join(problems), WavebodyWarning, stacklevel=3)
     return problems

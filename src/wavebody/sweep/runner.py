@@ -281,9 +281,12 @@ def _solve_missing(mesh, kwargs, omegas, missing, done, *, store, scheduler, pro
         if not whole:
             # the checks of the whole sweep once, then parts that concatenate exactly
             if base.pop("check", True):
+                from wavebody.bem.symmetry import resolve_symmetry
                 from wavebody.checks.preflight import preflight
 
-                preflight(mesh, omega=omegas, water_depth=float(kwargs.get("water_depth", np.inf)))
+                sym = resolve_symmetry(mesh, kwargs.get("symmetry", "auto"))
+                preflight(mesh, omega=omegas, water_depth=float(kwargs.get("water_depth", np.inf)),
+                          symmetry_order=sym.order if sym is not None else 1)
             base["check"] = False
             if base.get("diagnostics", True):
                 base["kochin_theta"] = sweep_kochin_angles(mesh, omegas, water_depth=float(kwargs.get(

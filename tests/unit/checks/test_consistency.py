@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import warnings
 
+import os
+
 import numpy as np
 import pytest
 
@@ -78,3 +80,22 @@ def test_cost_estimate_grows_like_the_model():
     m2, t2 = estimate_cost(2000, 10)
     assert m2 == pytest.approx(4 * m1)
     assert 4 < t2 / t1 < 8
+
+
+def test_cost_estimate_and_memory_warning_count_the_symmetry():
+    m1, t1 = estimate_cost(8000, 10)
+    m4, t4 = estimate_cost(8000, 10, symmetry_order=4)
+    assert m4 == pytest.approx(m1 / 4)
+    assert t4 < t1 / 4
+    # a 16384-panel hemisphere: the full system would need > half of a 24 GB machine, its
+    # 256-sector rotation a small fraction of that; the warning is only given for the former
+    from wavebody.mesh.shapes import sphere
+
+    hull = sphere(1.0, center=(0.0, 0.0, 0.0), panels=16000)
+    memory_full, _ = estimate_cost(hull.nb_faces, 1)
+    full = preflight_problems(hull, omega=[1.0], water_depth=np.inf)
+    rotated = preflight_problems(hull, omega=[1.0], water_depth=np.inf, symmetry_order=256)
+    assert memory_full > 16e9
+    assert not any("GB of memory" in p for p in rotated)
+    assert any("GB of memory" in p for p in full) == (memory_full > 0.5 * (os.sysconf("SC_PAGE_SIZE")
+                                                                         * os.sysconf("SC_PHYS_PAGES")))
