@@ -40,7 +40,7 @@ __all__ = ["gmres"]
 
 
 def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-10,
-          max_iter: int = 100, shift: float = 0.0) -> tuple[np.ndarray, np.ndarray, int]:
+          max_iter: int = 100, shift: float = 0.0, predict: bool = False) -> tuple[np.ndarray, np.ndarray, int]:
     """Solve ``(matrix + shift I) @ x = rhs`` column by column with unrestarted GMRES, all columns
     together.
 
@@ -48,19 +48,23 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     ----------
     matrix : (n, n) complex array
         The system matrix (not modified).
-    shift : float
-        Added to the diagonal (the 1/2 of the second-kind equation) without forming the sum.
     rhs : (n, m) float or complex array
         Right-hand sides (real matrix and right-hand sides give a real solution).
     tol : float or (m,) array
         Relative residual |b - A x|_2 / |b|_2 at which each column stops.
     max_iter : int
         Largest Krylov dimension per column.
+    shift : float
+        Added to the diagonal (the 1/2 of the second-kind equation) without forming the sum.
+    predict : bool
+        Stop early (from the 6th iteration on) when the geometric rate of a column's residual so
+        far predicts that it will not reach its tolerance within ``max_iter``: the caller's direct
+        solve then wastes little.
 
     Returns
     -------
-    x : (n, m) complex array
-        The solution (for unconverged columns, the best iterate reached).
+    x : (n, m) array
+        The solution (zero for the columns that did not converge).
     converged : (m,) bool array
         Which columns reached their tolerance.
     iterations : int
@@ -73,71 +77,70 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     norms = np.linalg.norm(b, axis=0)
     x = np.zeros_like(b)
     converged = norms == 0.0
-    run = np.flatnonzero(~converged)
-    if run.size == 0:
+    idx = np.flatnonzero(~converged)  # the columns still running, in the order of the arrays below
+    if idx.size == 0:
         return x, converged, 0
-    k = min(max_iter, n)
-    basis = np.zeros((m, k + 1, n), dtype=b.dtype)  # basis[c, j] = Krylov vector j of column c
-    hess = np.zeros((m, k + 1, k), dtype=b.dtype)
-    cs = np.zeros((m, k), dtype=b.dtype)
-    sn = np.zeros((m, k), dtype=b.dtype)
-    g = np.zeros((m, k + 1), dtype=b.dtype)
-    basis[run, 0] = (b[:, run] / norms[run]).T
-    g[run, 0] = norms[run]
-    size = np.zeros(m, dtype=int)  # Krylov dimension reached by each column
-    active = run
+    k = max(1, min(max_iter, n))
+    basis = np.zeros((idx.size, k + 1, n), dtype=b.dtype)  # basis[c, j]: Krylov vector j of column c
+    hess = np.zeros((idx.size, k + 1, k), dtype=b.dtype)  # rotated to upper triangular as it grows
+    cs = np.zeros((idx.size, k), dtype=b.dtype)
+    sn = np.zeros((idx.size, k), dtype=b.dtype)
+    g = np.zeros((idx.size, k + 1), dtype=b.dtype)
+    basis[:, 0] = (b[:, idx] / norms[idx]).T
+    g[:, 0] = norms[idx]
     it = 0
     for it in range(k):
-        v_it = basis[active, it]  # (n_active, n)
-        w = (a @ v_it.T).T
+        v_it = basis[:, it]
+        w = v_it @ a.T
         if shift != 0.0:
             w += shift * v_it
-        for _ in range(2):  # classical Gram-Schmidt, twice
-            v = basis[active, : it + 1]  # (n_active, it + 1, n)
-            h = np.einsum("cjn,cn->cj", v.conj(), w)
-            w -= np.einsum("cjn,cj->cn", v, h)
-            hess[active, : it + 1, it] += h
+        v = basis[:, : it + 1]
+        hcol = np.zeros((idx.size, it + 1), dtype=b.dtype)
+        for _ in range(2):  # classical Gram-Schmidt, twice (batched matrix-vector products)
+            h = np.matmul(v, w.conj()[:, :, None])[:, :, 0].conj()
+            w -= np.matmul(h[:, None, :], v)[:, 0, :]
+            hcol += h
         beta = np.linalg.norm(w, axis=1)
-        hess[active, it + 1, it] = beta
-        safe = np.where(beta > 0.0, beta, 1.0)
-        basis[active, it + 1] = w / safe[:, None]
-        # Givens rotations: apply the previous ones to the new column, then eliminate h[it + 1, it]
-        col = hess[active, : it + 2, it]
+        basis[:, it + 1] = w / np.where(beta > 0.0, beta, 1.0)[:, None]
+        # apply the previous Givens rotations to the new column, then eliminate its subdiagonal
+        col = np.concatenate([hcol, beta[:, None].astype(b.dtype)], axis=1)
         for j in range(it):
-            c, s = cs[active, j], sn[active, j]
+            c, s = cs[:, j], sn[:, j]
             top = c * col[:, j] + s * col[:, j + 1]
             col[:, j + 1] = -np.conj(s) * col[:, j] + np.conj(c) * col[:, j + 1]
             col[:, j] = top
         r = np.sqrt(np.abs(col[:, it]) ** 2 + np.abs(col[:, it + 1]) ** 2)
-        r_safe = np.where(r > 0.0, r, 1.0)
-        c = col[:, it] / r_safe
-        s = col[:, it + 1] / r_safe
-        c = np.where(r > 0.0, np.conj(c), 1.0)
-        s = np.where(r > 0.0, np.conj(s), 0.0)
-        cs[active, it], sn[active, it] = c, s
+        ok = r > 0.0
+        r_safe = np.where(ok, r, 1.0)
+        c = np.where(ok, np.conj(col[:, it] / r_safe), 1.0)
+        s = np.where(ok, np.conj(col[:, it + 1] / r_safe), 0.0)
+        cs[:, it], sn[:, it] = c, s
         col[:, it] = r
         col[:, it + 1] = 0.0
-        hess[active, : it + 2, it] = col
-        g_next = -np.conj(s) * g[active, it]
-        g[active, it] = c * g[active, it]
-        g[active, it + 1] = g_next
-        size[active] = it + 1
-        resid = np.abs(g_next) / norms[active]
-        reached = resid <= tols[active]
-        converged[active[reached]] = True
+        hess[:, : it + 2, it] = col
+        g_next = -np.conj(s) * g[:, it]
+        g[:, it] *= c
+        g[:, it + 1] = g_next
+        resid = np.abs(g_next) / norms[idx]
+        reached = resid <= tols[idx]
         # an invariant Krylov space (beta = 0) without the tolerance: the matrix is singular there
         stop = reached | (beta == 0.0)
+        for c_local in np.flatnonzero(reached):
+            y = _upper_solve(hess[c_local, : it + 1, : it + 1], g[c_local, : it + 1])
+            x[:, idx[c_local]] = basis[c_local, : it + 1].T @ y
+            converged[idx[c_local]] = True
         if stop.all():
-            active = active[:0]
             break
-        active = active[~stop]
-    # back-substitution of the triangular systems, column by column (sizes differ)
-    for c in run:
-        j = size[c]
-        if j == 0:
-            continue
-        y = _upper_solve(hess[c, :j, :j], g[c, :j])
-        x[:, c] = basis[c, :j].T @ y
+        if predict and it >= 5:
+            rate = resid[~stop] ** (1.0 / (it + 1))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                needed = np.where(rate < 1.0, np.log(tols[idx][~stop]) / np.log(rate), np.inf)
+            if np.max(needed) > k:
+                break
+        if stop.any():  # drop the finished columns
+            keep = ~stop
+            idx = idx[keep]
+            basis, hess, cs, sn, g = basis[keep], hess[keep], cs[keep], sn[keep], g[keep]
     return x, converged, it + 1
 
 

@@ -26,6 +26,7 @@ wavebody.errors.SolverError: omega = 1 rad/s: the boundary-element system is sin
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 
@@ -37,12 +38,39 @@ from wavebody.errors import SolverError
 
 logger = logging.getLogger(__name__)
 
+
+@functools.lru_cache(maxsize=1)
+def _controller():
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
+
+
+def blas_threads(n: int):
+    """Context manager: BLAS (OpenBLAS, MKL) runs on ``n`` threads inside it.
+
+    The solver runs its many small products (loads, right-hand sides, the blocks of a symmetric
+    solve) on one thread and only the large systems on several: on a 2-core machine a
+    multi-threaded BLAS call on a few hundred unknowns spends milliseconds waking its threads."""
+    return _controller().limit(limits=max(1, int(n)), user_api="blas")
+
+
+def solver_threads() -> int:
+    """The threads the solver's kernels use (numba's setting: cores / processes in a sweep)."""
+    import numba
+
+    return int(numba.get_num_threads())
+
 #: "auto" uses GMRES from this many unknowns up (below, the LU is as fast and exact).
 ITERATIVE_MIN_UNKNOWNS = 1500
 #: Relative residual at which a GMRES column stops by default: far below the discretisation error.
 DEFAULT_RTOL = 1e-9
 #: GMRES iterations before a column is handed to the LU (the systems converge in 10 to 25).
 MAX_ITERATIONS = 80
+#: "auto": GMRES runs at most GMRES_BUDGET x N / m iterations (m right-hand sides; about the
+#: flops of the LU), and not at all when that is below MIN_ITERATIONS.
+GMRES_BUDGET = 0.3
+MIN_ITERATIONS = 8
 METHODS = ("auto", "lu", "gmres")
 
 #: Below this reciprocal condition number (1-norm estimate) the system is singular: refused.
@@ -129,7 +157,8 @@ def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") ->
 
 
 def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method: str = "auto",
-                 rtol: float | np.ndarray = DEFAULT_RTOL, shift: float = 0.0, overwrite: bool = False) -> np.ndarray:
+                 rtol: float | np.ndarray = DEFAULT_RTOL, shift: float = 0.0, overwrite: bool = False,
+                 memory: dict | None = None) -> np.ndarray:
     """Solve ``(matrix + shift I) @ x = rhs`` by LU or GMRES, chosen by size.
 
     Parameters
@@ -148,6 +177,10 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
         Added to the diagonal (the 1/2 of a second-kind equation).
     overwrite : bool
         Allow the LU to overwrite ``matrix`` (saves a copy when the caller does not need it).
+    memory : dict, optional
+        Kept by the caller across a sweep: with ``"auto"``, a system size on which GMRES once
+        gave up is solved by the LU from then on (the convergence changes little from one
+        frequency to the next).
 
     Returns
     -------
@@ -182,11 +215,19 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
     if not np.all(np.isfinite(b)):
         raise SolverError(f"{where}: the right-hand side has non-finite entries: {_first_bad(b)}")
     cols = b.reshape(n, -1)
-    x, ok, iterations = gmres(a, cols, tol=rtol, max_iter=MAX_ITERATIONS, shift=shift)
+    # GMRES costs about 8 N^2 m flops per iteration, the LU 8/3 N^3: past N / (3 m) iterations the
+    # LU is cheaper, so GMRES stops as soon as its convergence rate predicts more than that
+    budget = min(MAX_ITERATIONS, int(GMRES_BUDGET * n / cols.shape[1]))
+    if method == "auto" and (budget < MIN_ITERATIONS or (memory is not None and memory.get(n) == "lu")):
+        return lu(b)
+    x, ok, iterations = gmres(a, cols, tol=rtol, max_iter=max(budget, MIN_ITERATIONS) if method == "auto"
+                              else MAX_ITERATIONS, shift=shift, predict=method == "auto")
     logger.debug("%s: GMRES, %d unknowns, %d right-hand sides, %d iterations", where, n, cols.shape[1], iterations)
     if not ok.all() or not np.all(np.isfinite(x)):
         bad = np.flatnonzero(~ok | ~np.all(np.isfinite(x), axis=0))
-        logger.info("%s: GMRES did not converge in %d iterations for %d of %d right-hand sides; solving them by LU",
-                    where, MAX_ITERATIONS, bad.size, cols.shape[1])
+        logger.info("%s: GMRES would not converge within its budget (%d iterations done) for %d of %d right-hand "
+                    "sides; solving them by LU", where, iterations, bad.size, cols.shape[1])
         x[:, bad] = lu(cols[:, bad])
+        if memory is not None:
+            memory[n] = "lu"
     return x.reshape(b.shape)

@@ -23,7 +23,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from wavebody.bem.linear import DEFAULT_RTOL, METHODS as LINEAR_SOLVERS, solve_system
+from wavebody.bem.linear import DEFAULT_RTOL, METHODS as LINEAR_SOLVERS, blas_threads, solve_system, solver_threads
 from wavebody.bem.panels import PanelArrays, generalized_normals, DOF_INDEX
 from wavebody.bem.rankine_matrices import rankine_influence
 from wavebody.bem.results import DOF_NAMES, RawResults
@@ -63,12 +63,12 @@ def newman_headings(k: float, radius: float) -> np.ndarray:
 
 
 def _potentials(formulation: str, s: np.ndarray, x: np.ndarray, vn: np.ndarray, label: str,
-                method: str = "auto", rtol: float | np.ndarray = DEFAULT_RTOL) -> np.ndarray:
+                method: str = "auto", rtol: float | np.ndarray = DEFAULT_RTOL, memory: dict | None = None) -> np.ndarray:
     """Panel potentials for the Neumann data ``vn`` (n, m); ``s`` and ``x`` are kept."""
     if formulation == "direct":
-        return solve_system(x, s @ vn, label=label, method=method, rtol=rtol, shift=0.5)
+        return solve_system(x, s @ vn, label=label, method=method, rtol=rtol, shift=0.5, memory=memory)
     sigma = solve_system(x, vn.astype(np.result_type(x.dtype, vn.dtype)), label=label, method=method, rtol=rtol,
-                         shift=0.5)
+                         shift=0.5, memory=memory)
     return s @ sigma
 
 
@@ -201,7 +201,8 @@ def _split_solve(solver, parts_matrices, rhs: np.ndarray, sym: Planes | Rotation
     joined. Real data (the zero- and infinite-frequency limits) give a real solution also with the
     complex characters of a rotation (their imaginary parts are rounding)."""
     if sym is None:
-        return solver(*parts_matrices[0], rhs)
+        with blas_threads(solver_threads()):
+            return solver(*parts_matrices[0], rhs)
     real = not np.iscomplexobj(rhs)
 
     def joined(values):
@@ -212,7 +213,8 @@ def _split_solve(solver, parts_matrices, rhs: np.ndarray, sym: Planes | Rotation
     if rhs.shape[0] // len(parts) < SMALL_SYSTEM:
         results = _small_systems(solver, parts)
     else:
-        results = [solver(*m, v) for m, v in parts]
+        with blas_threads(solver_threads()):
+            results = [solver(*m, v) for m, v in parts]
     if isinstance(results[0], tuple):
         return tuple(joined([r[k] for r in results]) for k in range(len(results[0])))
     return joined(results)
@@ -224,11 +226,8 @@ def _small_systems(solver, parts) -> list:
     milliseconds synchronising its threads: on a 256-sector hemisphere, 40 times the work.)"""
     from concurrent.futures import ThreadPoolExecutor
 
-    import numba
-    from threadpoolctl import threadpool_limits
-
-    workers = max(1, min(int(numba.get_num_threads()), len(parts)))
-    with threadpool_limits(limits=1, user_api="blas"):
+    workers = max(1, min(solver_threads(), len(parts)))
+    with blas_threads(1):
         if workers == 1:
             return [solver(*m, v) for m, v in parts]
         with ThreadPoolExecutor(max_workers=workers) as pool:
@@ -271,8 +270,8 @@ def _symmetric_lid(mesh: Mesh, work: Mesh, lid: Mesh | None, sym: Planes | Rotat
 
 
 def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.ndarray, big_k: float,
-                         label: str, method: str = "auto",
-                         rtol: float | np.ndarray = DEFAULT_RTOL) -> tuple[np.ndarray, np.ndarray]:
+                         label: str, method: str = "auto", rtol: float | np.ndarray = DEFAULT_RTOL,
+                         memory: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Hull potentials phi and the lid's auxiliary potential psi from the extended integral equation.
 
     Lee, Newman & Zhu (1996), WAMIT's IRR = 1: the interior waterplane L (z = 0 inside the
@@ -307,7 +306,7 @@ def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.
     bottom = np.concatenate([x_ls, big_k * s_ll - np.eye(m)], axis=1)
     matrix = np.concatenate([top, bottom], axis=0)
     rhs = np.concatenate([s @ vn, s_ls @ vn], axis=0)
-    solution = solve_system(matrix, rhs, label=label, method=method, rtol=rtol, overwrite=True)
+    solution = solve_system(matrix, rhs, label=label, method=method, rtol=rtol, overwrite=True, memory=memory)
     return solution[:n], big_k * solution[n:]
 
 
@@ -540,66 +539,73 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         from tqdm.auto import tqdm
 
         iterator = tqdm(iterator, desc="frequencies", unit="freq")
-    for iw in iterator:
-        w = omegas[iw]
-        label = f"omega = {w:.6g} rad/s"
-        if w == 0.0 or np.isinf(w):
-            sign = 1.0 if w == 0.0 else -1.0
-            if sym is not None:
-                phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label, linear_solver),
-                                   hull.limit_matrices(sign), nrm, sym)
-            else:
-                s0, s1, x0, x1 = hull.parts
-                s = -(s0 + sign * s1) / (4 * np.pi)
-                x = -(x0 + sign * x1) / (4 * np.pi)
-                phi = _potentials(formulation, s, x, nrm, label, linear_solver)
-            added[iw] = -rho * (weighted.T @ phi)
+    memory: dict = {}  # the linear solver's memory of the sweep (sizes on which GMRES gave up)
+    # BLAS on one thread for the small products of each frequency; the large systems take more
+    with blas_threads(1):
+        for iw in iterator:
+            w = omegas[iw]
+            label = f"omega = {w:.6g} rad/s"
+            if w == 0.0 or np.isinf(w):
+                sign = 1.0 if w == 0.0 else -1.0
+                if sym is not None:
+                    phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label, linear_solver),
+                                       hull.limit_matrices(sign), nrm, sym)
+                else:
+                    s0, s1, x0, x1 = hull.parts
+                    s = -(s0 + sign * s1) / (4 * np.pi)
+                    x = -(x0 + sign * x1) / (4 * np.pi)
+                    phi = _potentials(formulation, s, x, nrm, label, linear_solver)
+                added[iw] = -rho * (weighted.T @ phi)
+                if on_frequency is not None:
+                    on_frequency(iw, pack)
+                continue
+            big_k = w * w / g
+            k = float(wavenumber(w, water_depth, g))
+            ftab = tuple(prepare_finite_depth(w, water_depth, g)) if finite else ftab_deep
+            kq = max(k, big_k)
+            mats = _parts(hull.matrices(kq, tab, ftab))
+            # the user's headings, then (for Newman's relation) a uniform set over the full circle
+            extra = newman_headings(k, radius) if diagnostics else np.zeros(0)
+            heads = np.concatenate([betas, extra])
+            # Neumann data: radiation (n_j) and diffraction (-dphi_I/dn, panel-averaged over the Gauss rule)
+            grads = np.stack([incident_gradient(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
+            dphi_dn = np.einsum("bnqk,nk,nq->bn", grads, p.normals, p.qweights) / p.areas[None, :]
+            phi_inc = np.stack([incident_potential(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
+            phi_inc_mean = np.einsum("bnq,nq->bn", phi_inc, p.qweights) / p.areas[None, :]
+            rhs = np.concatenate([nrm.astype(complex), -dphi_dn.T], axis=1)
+            # tolerance per column: the loads' columns, then Newman's extra headings
+            rtol = np.concatenate([np.full(nd + nb, DEFAULT_RTOL), np.full(extra.size, DIAGNOSTIC_RTOL)])
+            def hull_only(s, x, v):
+                return _potentials(formulation, s, x, v, label, linear_solver, rtol, memory)
+
+            phi = _split_solve(hull_only, mats, rhs, sym)
+            loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
+            mu = None
+            near = bool(np.any(np.abs(big_k - irregular) <= LID_BAND * irregular))
+            if lid_panels is not None and big_k >= k_lid and (near or _haskind_flag(loads, dofs, size)):
+                # near an irregular frequency: solve again with the lid (extended integral equation)
+                lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in blocks.items()}
+                per_part = [(s, x, {key: m[c] for key, m in lid_mats.items()}) for c, (s, x) in enumerate(mats)]
+                def with_lid(s, x, lb, v):
+                    return _potentials_with_lid(s, x, lb, v, big_k, label, linear_solver, rtol, memory)
+
+                phi, mu = _split_solve(with_lid, per_part, rhs, sym)
+                loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
+                lid_used[iw] = True
+            added[iw], damping[iw], d_all, fk_all, h_all = loads
+            diff[iw], fk[iw], hask[iw] = d_all[:nb], fk_all[:nb], h_all[:nb]
+            if diagnostics:
+                dn = np.concatenate([nrm, -dphi_dn[:nb].T], axis=1)
+                h = kochin_functions(theta, k, water_depth, p.qpoints, p.qweights, p.normals, phi[:, :nd + nb], dn)
+                if mu is not None:  # the far field of the lid: phi = ... - int_L G mu, mu = K psi
+                    h -= kochin_functions(theta, k, water_depth, lid_panels.qpoints, lid_panels.qweights,
+                                          lid_panels.normals, np.zeros_like(mu[:, :nd + nb]), mu[:, :nd + nb])
+                kochin_rad[iw], kochin_dif[iw] = h[:nd], h[nd:]
+                far_field[iw] = far_field_damping(h[:nd], theta, omega=w, k=k, water_depth=water_depth, rho=rho, g=g)
+                newman[iw] = newman_damping(fk_all[nb:] + d_all[nb:], omega=w, k=k, water_depth=water_depth, rho=rho,
+                                            g=g)
+            log.debug("solved %s", label)
             if on_frequency is not None:
                 on_frequency(iw, pack)
-            continue
-        big_k = w * w / g
-        k = float(wavenumber(w, water_depth, g))
-        ftab = tuple(prepare_finite_depth(w, water_depth, g)) if finite else ftab_deep
-        kq = max(k, big_k)
-        mats = _parts(hull.matrices(kq, tab, ftab))
-        # the user's headings, then (for Newman's relation) a uniform set over the full circle
-        extra = newman_headings(k, radius) if diagnostics else np.zeros(0)
-        heads = np.concatenate([betas, extra])
-        # Neumann data: radiation (n_j) and diffraction (-dphi_I/dn, panel-averaged over the Gauss rule)
-        grads = np.stack([incident_gradient(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
-        dphi_dn = np.einsum("bnqk,nk,nq->bn", grads, p.normals, p.qweights) / p.areas[None, :]
-        phi_inc = np.stack([incident_potential(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
-        phi_inc_mean = np.einsum("bnq,nq->bn", phi_inc, p.qweights) / p.areas[None, :]
-        rhs = np.concatenate([nrm.astype(complex), -dphi_dn.T], axis=1)
-        # tolerance per column: the loads' columns, then Newman's extra headings
-        rtol = np.concatenate([np.full(nd + nb, DEFAULT_RTOL), np.full(extra.size, DIAGNOSTIC_RTOL)])
-        phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label, linear_solver, rtol), mats, rhs,
-                           sym)
-        loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
-        mu = None
-        near = bool(np.any(np.abs(big_k - irregular) <= LID_BAND * irregular))
-        if lid_panels is not None and big_k >= k_lid and (near or _haskind_flag(loads, dofs, size)):
-            # near an irregular frequency: solve again with the lid (extended integral equation)
-            lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in blocks.items()}
-            per_part = [(s, x, {key: m[c] for key, m in lid_mats.items()}) for c, (s, x) in enumerate(mats)]
-            phi, mu = _split_solve(lambda s, x, lb, v: _potentials_with_lid(s, x, lb, v, big_k, label, linear_solver, rtol), per_part, rhs,
-                                   sym)
-            loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
-            lid_used[iw] = True
-        added[iw], damping[iw], d_all, fk_all, h_all = loads
-        diff[iw], fk[iw], hask[iw] = d_all[:nb], fk_all[:nb], h_all[:nb]
-        if diagnostics:
-            dn = np.concatenate([nrm, -dphi_dn[:nb].T], axis=1)
-            h = kochin_functions(theta, k, water_depth, p.qpoints, p.qweights, p.normals, phi[:, :nd + nb], dn)
-            if mu is not None:  # the far field of the lid: phi = ... - int_L G mu, mu = K psi
-                h -= kochin_functions(theta, k, water_depth, lid_panels.qpoints, lid_panels.qweights,
-                                      lid_panels.normals, np.zeros_like(mu[:, :nd + nb]), mu[:, :nd + nb])
-            kochin_rad[iw], kochin_dif[iw] = h[:nd], h[nd:]
-            far_field[iw] = far_field_damping(h[:nd], theta, omega=w, k=k, water_depth=water_depth, rho=rho, g=g)
-            newman[iw] = newman_damping(fk_all[nb:] + d_all[nb:], omega=w, k=k, water_depth=water_depth, rho=rho,
-                                        g=g)
-        log.debug("solved %s", label)
-        if on_frequency is not None:
-            on_frequency(iw, pack)
 
     return pack()

@@ -31,6 +31,7 @@ Example
 from __future__ import annotations
 
 import numpy as np
+from numba import njit, prange
 
 __all__ = ["kochin_functions", "far_field_damping", "kochin_angles", "newman_damping"]
 
@@ -80,18 +81,41 @@ def kochin_functions(theta: np.ndarray, k: float, water_depth: float, qpoints: n
         :func:`far_field_damping` expects).
     """
     pts = qpoints.reshape(-1, 3)
-    w = qweights.reshape(-1)
-    nq = qweights.shape[1]
     z_fac, dz_log = _depth_factor(k, pts[:, 2], water_depth)
-    nrm = np.repeat(normals, nq, axis=0)
-    c, s = np.cos(theta), np.sin(theta)
-    phase = np.exp(-1j * k * (np.outer(pts[:, 0], c) + np.outer(pts[:, 1], s)))  # (nq_total, n_theta)
-    e = phase * (z_fac * w)[:, None]
-    # dE/dn = E (-i k (n_x cos + n_y sin) + n_z Z'/Z)
-    de = e * (-1j * k * (np.outer(nrm[:, 0], c) + np.outer(nrm[:, 1], s)) + (nrm[:, 2] * dz_log)[:, None])
-    phi_q = np.repeat(np.asarray(phi), nq, axis=0)
-    dn_q = np.repeat(np.asarray(dphi_dn), nq, axis=0)
-    return dn_q.T @ e - phi_q.T @ de
+    nq = qweights.shape[1]
+    return _kochin_sum(np.ascontiguousarray(theta, dtype=float), float(k),
+                       np.ascontiguousarray(qpoints, dtype=float), np.ascontiguousarray(qweights, dtype=float),
+                       np.ascontiguousarray(z_fac.reshape(-1, nq)), np.ascontiguousarray(dz_log.reshape(-1, nq)),
+                       np.ascontiguousarray(normals, dtype=float), np.ascontiguousarray(phi, dtype=np.complex128),
+                       np.ascontiguousarray(dphi_dn, dtype=np.complex128))
+
+
+@njit(cache=True, parallel=True)
+def _kochin_sum(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn):
+    """sum over panels j and their quadrature points q of
+    w Z(z) e^{-i k (x cos t + y sin t)} [dphi_dn_j - phi_j (-i k (n_x cos t + n_y sin t) + n_z Z'/Z)]."""
+    n_theta = theta.shape[0]
+    n, nq = qweights.shape
+    m = phi.shape[1]
+    out = np.zeros((m, n_theta), dtype=np.complex128)
+    for t in prange(n_theta):
+        c = np.cos(theta[t])
+        s = np.sin(theta[t])
+        acc = np.zeros(m, dtype=np.complex128)
+        for j in range(n):
+            hor = -1j * k * (normals[j, 0] * c + normals[j, 1] * s)
+            e_sum = 0.0 + 0.0j
+            de_sum = 0.0 + 0.0j
+            for q in range(nq):
+                arg = -k * (qpoints[j, q, 0] * c + qpoints[j, q, 1] * s)
+                e = qweights[j, q] * z_fac[j, q] * complex(np.cos(arg), np.sin(arg))
+                e_sum += e
+                de_sum += e * (hor + normals[j, 2] * dz_log[j, q])
+            for col in range(m):
+                acc[col] += dphi_dn[j, col] * e_sum - phi[j, col] * de_sum
+        for col in range(m):
+            out[col, t] = acc[col]
+    return out
 
 
 def far_field_damping(kochin: np.ndarray, theta: np.ndarray, *, omega: float, k: float, water_depth: float,

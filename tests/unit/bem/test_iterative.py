@@ -73,7 +73,7 @@ def test_unconverged_columns_fall_back_to_lu(monkeypatch, caplog):
     monkeypatch.setattr(linear, "MAX_ITERATIONS", 5)
     with caplog.at_level("INFO", logger="wavebody.bem.linear"):
         x = solve_system(a.copy(), b, method="gmres", label="omega = 2 rad/s")
-    assert "did not converge" in caplog.text and "omega = 2 rad/s" in caplog.text
+    assert "would not converge" in caplog.text and "omega = 2 rad/s" in caplog.text
     np.testing.assert_allclose(x, ref, rtol=0, atol=1e-10 * np.abs(ref).max())
 
 
@@ -141,3 +141,20 @@ def test_solver_with_gmres_equals_the_lu_solve(depth):
     assert np.abs(lu.newman_damping - it.newman_damping).max() <= 1e-5 * np.abs(lu.newman_damping).max()
     with pytest.raises(SolverError, match="linear_solver must be one of"):
         solve(mesh, linear_solver="qr", **common)
+
+
+def test_a_size_on_which_gmres_gave_up_goes_to_the_lu_next_time(monkeypatch):
+    rng = np.random.default_rng(3)
+    q, _ = np.linalg.qr(rng.standard_normal((200, 200)))
+    a = (q * np.logspace(-2, 2, 200)) @ q.T + 0j  # converges far too slowly for the budget
+    b = rng.standard_normal((200, 2)) + 0j
+    monkeypatch.setattr(linear, "ITERATIVE_MIN_UNKNOWNS", 100)
+    calls = []
+    real_gmres = gmres
+    monkeypatch.setattr("wavebody.bem.iterative.gmres", lambda *x, **k: calls.append(1) or real_gmres(*x, **k))
+    memory: dict = {}
+    ref = np.linalg.solve(a, b)
+    for _ in range(2):
+        x = solve_system(a, b, memory=memory)
+        assert np.abs(x - ref).max() < 1e-9 * np.abs(ref).max()
+    assert calls == [1] and memory == {200: "lu"}
