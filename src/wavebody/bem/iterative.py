@@ -57,9 +57,9 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     shift : float
         Added to the diagonal (the 1/2 of the second-kind equation) without forming the sum.
     predict : bool
-        Stop early (from the 6th iteration on) when the geometric rate of a column's residual so
-        far predicts that it will not reach its tolerance within ``max_iter``: the caller's direct
-        solve then wastes little.
+        Stop early (from the 8th iteration on) when the geometric rate of a column's residual so
+        far predicts that it will not reach its tolerance within twice ``max_iter``: the caller's
+        direct solve then wastes little.
 
     Returns
     -------
@@ -131,11 +131,13 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
             converged[idx[c_local]] = True
         if stop.all():
             break
-        if predict and it >= 5:
+        if predict and it >= 7:
+            # GMRES usually speeds up as it goes (superlinear convergence): give up only when the
+            # rate so far needs more than twice the budget
             rate = resid[~stop] ** (1.0 / (it + 1))
             with np.errstate(divide="ignore", invalid="ignore"):
                 needed = np.where(rate < 1.0, np.log(tols[idx][~stop]) / np.log(rate), np.inf)
-            if np.max(needed) > k:
+            if np.max(needed) > 2 * k:
                 break
         if stop.any():  # drop the finished columns
             keep = ~stop

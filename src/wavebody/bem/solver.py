@@ -605,6 +605,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
                 newman[iw] = newman_damping(fk_all[nb:] + d_all[nb:], omega=w, k=k, water_depth=water_depth, rho=rho,
                                             g=g)
             log.debug("solved %s", label)
+            # drop this frequency's matrices before the next ones are assembled (peak memory)
+            mats = lid_mats = per_part = None
             if on_frequency is not None:
                 on_frequency(iw, pack)
 
