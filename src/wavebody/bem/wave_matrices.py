@@ -75,7 +75,7 @@ def _normal_part(dx, dy, rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, wan
     return hor + niz * d_z
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)  # a call, not inlined in numba IR: the parallel loop stays quick to compile
 def _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d, finite,
            tab, ftab):
     """Wave parts (S, X) of the pair (field point i, panel j), by the rule the pair needs."""
