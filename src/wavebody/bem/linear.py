@@ -89,6 +89,14 @@ def _first_bad(values: np.ndarray) -> str:
     return f"{int(bad.sum())} of {values.size} entries are non-finite (nan or inf), the first at {where}"
 
 
+def _check_finite(a: np.ndarray, b: np.ndarray, where: str) -> None:
+    """Refuse a system whose matrix or right-hand side holds NaN or inf, naming the first entry."""
+    if not np.all(np.isfinite(a)):
+        raise SolverError(f"{where}: the influence matrix has non-finite entries: {_first_bad(a)}")
+    if not np.all(np.isfinite(b)):
+        raise SolverError(f"{where}: the right-hand side has non-finite entries: {_first_bad(b)}")
+
+
 def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") -> np.ndarray:
     """Solve ``matrix @ x = rhs`` for all columns of ``rhs`` with one LU factorisation.
 
@@ -126,10 +134,7 @@ def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") ->
         raise SolverError(f"{where}: the system matrix must be square and non-empty, got shape {a.shape}")
     if b.ndim not in (1, 2) or b.shape[0] != a.shape[0]:
         raise SolverError(f"{where}: the right-hand side has shape {b.shape}, the matrix {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise SolverError(f"{where}: the influence matrix has non-finite entries: {_first_bad(a)}")
-    if not np.all(np.isfinite(b)):
-        raise SolverError(f"{where}: the right-hand side has non-finite entries: {_first_bad(b)}")
+    _check_finite(a, b, where)
     anorm = float(np.abs(a).sum(axis=0).max())  # the 1-norm, taken before the factors overwrite a
     getrf, gecon = get_lapack_funcs(("getrf", "gecon"), (a,))
     lu, piv, info = getrf(a, overwrite_a=True)
@@ -210,10 +215,7 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
     from wavebody.bem.iterative import gmres
 
     where = label or "linear solve"
-    if not np.all(np.isfinite(a)):
-        raise SolverError(f"{where}: the influence matrix has non-finite entries: {_first_bad(a)}")
-    if not np.all(np.isfinite(b)):
-        raise SolverError(f"{where}: the right-hand side has non-finite entries: {_first_bad(b)}")
+    _check_finite(a, b, where)
     cols = b.reshape(n, -1)
     # GMRES costs about 8 N^2 m flops per iteration, the LU 8/3 N^3: past N / (3 m) iterations the
     # LU is cheaper, so GMRES stops as soon as its convergence rate predicts more than that
