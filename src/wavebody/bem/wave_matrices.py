@@ -23,6 +23,8 @@ from wavebody.green.finite_depth import finite_depth_term, prepare_finite_depth
 from wavebody.green.infinite_depth import wave_term
 
 FOUR_PI = 4.0 * np.pi
+#: side of the square tiles of the pair-symmetric assembly (entries)
+TILE = 32
 _G = 0.5 / np.sqrt(3.0)
 
 
@@ -79,7 +81,6 @@ def _normal_part(dx, dy, rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, wan
 def _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d, finite,
            tab, ftab):
     """Wave parts (S, X) of the pair (field point i, panel j), by the rule the pair needs."""
-    gauss = np.array([0.5 - _G, 0.5 + _G])
     xi = fpoints[i, 0]
     yi = fpoints[i, 1]
     zi = fpoints[i, 2]
@@ -102,8 +103,8 @@ def _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, 
             for b in range(nsub):
                 for ga in range(2):
                     for gb in range(2):
-                        u = (a + gauss[ga]) / nsub
-                        v = (b + gauss[gb]) / nsub
+                        u = (a + (0.5 - _G if ga == 0 else 0.5 + _G)) / nsub
+                        v = (b + (0.5 - _G if gb == 0 else 0.5 + _G)) / nsub
                         c00 = (1 - u) * (1 - v)
                         c10 = u * (1 - v)
                         c11 = u * v
@@ -197,20 +198,31 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
     s_out = np.empty((m, n), dtype=np.complex128)
     x_out = np.empty((m, n), dtype=np.complex128)
     if pair_symmetric and m == n:
-        # row t and row n - 1 - t in one task: n + 1 entries each, balanced over the threads
-        half = (n + 1) // 2
-        for t in prange(half):
-            row = np.int64(t)
-            for side in range(2):
-                i = row if side == 0 else np.int64(n - 1) - row
-                if side == 1 and i == row:
-                    break
-                ws, wx = _entry(i, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
-                                qweights, want_d, finite, tab, ftab)
-                s_out[i, i] = -(s_rankine[i, i] + ws) / FOUR_PI
-                x_out[i, i] = -(x_rankine[i, i] + wx) / FOUR_PI
+        # tiles (I, J), I <= J, of TILE x TILE entries: entry (i, j) and its transpose (j, i) are
+        # written in the same tile, so both stay in cache (a column of an N x N array is N pages)
+        nb = (n + TILE - 1) // TILE
+        tiles = np.empty((nb * (nb + 1) // 2, 2), dtype=np.int64)
+        t = 0
+        for bi in range(nb):
+            for bj in range(bi, nb):
+                tiles[t, 0] = bi
+                tiles[t, 1] = bj
+                t += 1
+        for t in prange(tiles.shape[0]):
+            bi = tiles[t, 0]
+            bj = tiles[t, 1]
+            i_end = min(n, (bi + 1) * TILE)
+            j_end = min(n, (bj + 1) * TILE)
+            for i in range(bi * TILE, i_end):
+                j_start = bj * TILE
+                if bi == bj:
+                    ws, wx = _entry(i, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
+                                    qpoints, qweights, want_d, finite, tab, ftab)
+                    s_out[i, i] = -(s_rankine[i, i] + ws) / FOUR_PI
+                    x_out[i, i] = -(x_rankine[i, i] + wx) / FOUR_PI
+                    j_start = i + 1
                 ri = radii[i]
-                for j in range(i + 1, n):
+                for j in range(j_start, j_end):
                     rmax = max(ri, radii[j])
                     d_img = np.sqrt((fpoints[i, 0] - centers[j, 0]) ** 2 + (fpoints[i, 1] - centers[j, 1]) ** 2
                                     + (fpoints[i, 2] + centers[j, 2]) ** 2)
@@ -228,9 +240,19 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
                     x_out[j, i] = -(x_rankine[j, i] + x_ji) / FOUR_PI
         return s_out, x_out
     for i in prange(m):
+        xi = fpoints[i, 0]
+        yi = fpoints[i, 1]
+        zi = fpoints[i, 2]
         for j in range(n):
-            ws, wx = _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                            want_d, finite, tab, ftab)
+            rj = radii[j]
+            d_img = np.sqrt((xi - centers[j, 0]) ** 2 + (yi - centers[j, 1]) ** 2 + (zi + centers[j, 2]) ** 2)
+            if d_img >= 8.0 * rj and k * rj <= 0.5:  # the centroid rule of _entry, here without a call
+                ws, wx = _accumulate(xi, yi, zi, fnormals[i, 0], fnormals[i, 1], fnormals[i, 2], centers[j, 0],
+                                     centers[j, 1], centers[j, 2], areas[j], normals[j, 0], normals[j, 1],
+                                     normals[j, 2], k, want_d, finite, tab, ftab)
+            else:
+                ws, wx = _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
+                                qweights, want_d, finite, tab, ftab)
             s_out[i, j] = -(s_rankine[i, j] + ws) / FOUR_PI
             x_out[i, j] = -(x_rankine[i, j] + wx) / FOUR_PI
     return s_out, x_out
