@@ -161,6 +161,82 @@ def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") ->
     return x
 
 
+#: largest size of the systems :func:`solve_stacked` takes (their inverses are then cheap)
+STACKED_MAX = 160
+
+
+def solve_stacked(matrices: np.ndarray, rhs: np.ndarray, *, label: str = "", shift: float = 0.0) -> np.ndarray:
+    """Solve ``(matrices[c] + shift I) @ x[c] = rhs[c]`` for a stack of small systems in one call.
+
+    The blocks of a symmetric solve with many elements (a rotation by 360/n degrees gives n systems
+    of a few tens of unknowns) cost more in per-call overhead than in arithmetic when solved one by
+    one; here LAPACK runs over the whole stack inside numpy.
+
+    Parameters
+    ----------
+    matrices : (c, n, n) float or complex array, n <= :data:`STACKED_MAX`
+        The system matrices (kept).
+    rhs : (c, n, m) array
+        Right-hand sides.
+    label : str
+        What is being solved, for messages.
+    shift : float
+        Added to every diagonal.
+
+    Returns
+    -------
+    (c, n, m) array
+
+    Raises
+    ------
+    SolverError
+        As :func:`factor_and_solve` (non-finite entries, a singular system, a non-finite solution),
+        naming the system of the stack. The condition number is the exact 1-norm one (the inverses
+        are cheap at these sizes), judged against the same :data:`SINGULAR_RCOND` and
+        :data:`ILL_CONDITIONED_RCOND`.
+    """
+    where = label or "linear solve"
+    a = np.asarray(matrices)
+    b = np.asarray(rhs)
+    if a.ndim != 3 or a.shape[1] != a.shape[2] or a.shape[1] == 0 or a.shape[1] > STACKED_MAX:
+        raise SolverError(f"{where}: a stack of square systems of at most {STACKED_MAX} unknowns is needed, got "
+                          f"shape {a.shape}")
+    if b.ndim != 3 or b.shape[:2] != a.shape[:2]:
+        raise SolverError(f"{where}: the right-hand sides have shape {b.shape}, the matrices {a.shape}")
+    _check_finite(a, b, where)
+    full = a.astype(np.result_type(a.dtype, b.dtype, np.float64), copy=True)
+    if shift != 0.0:
+        full[:, np.arange(a.shape[1]), np.arange(a.shape[1])] += shift
+    try:
+        inverse = np.linalg.inv(full)
+    except np.linalg.LinAlgError:  # an exactly zero pivot somewhere: find which system
+        inverse = np.zeros_like(full)
+        for c in range(full.shape[0]):
+            try:
+                inverse[c] = np.linalg.inv(full[c])
+            except np.linalg.LinAlgError:
+                inverse[c] = np.inf
+    with np.errstate(over="ignore", invalid="ignore"):
+        rcond = 1.0 / (np.abs(full).sum(axis=1).max(axis=1) * np.abs(inverse).sum(axis=1).max(axis=1))
+    rcond = np.where(np.isfinite(rcond), rcond, 0.0)
+    worst = int(np.argmin(rcond))
+    if not rcond[worst] >= SINGULAR_RCOND:
+        raise SolverError(
+            f"{where}: the boundary-element system {worst} of {a.shape[0]} is singular (reciprocal condition "
+            f"number {rcond[worst]:.1e} < {SINGULAR_RCOND:.0e}, {a.shape[1]} unknowns); {_HINT}")
+    if rcond[worst] < ILL_CONDITIONED_RCOND:
+        logger.warning(
+            "%s: the boundary-element system %d of %d is ill-conditioned (reciprocal condition number %.1e): about "
+            "%d significant digits may be lost; %s", where, worst, a.shape[0], rcond[worst],
+            int(-math.log10(rcond[worst])), _HINT)
+    x = np.matmul(inverse, b)
+    x += np.matmul(inverse, b - np.matmul(full, x))  # one step of refinement: as accurate as an LU solve
+    if not np.all(np.isfinite(x)):
+        raise SolverError(f"{where}: the solution has non-finite values ({_first_bad(x)}): the system is too "
+                          f"badly scaled to solve; {_HINT}")
+    return x
+
+
 def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method: str = "auto",
                  rtol: float | np.ndarray = DEFAULT_RTOL, shift: float = 0.0, overwrite: bool = False,
                  memory: dict | None = None) -> np.ndarray:

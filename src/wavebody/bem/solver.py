@@ -23,7 +23,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from wavebody.bem.linear import DEFAULT_RTOL, METHODS as LINEAR_SOLVERS, blas_threads, solve_system, solver_threads
+from wavebody.bem.linear import (DEFAULT_RTOL, METHODS as LINEAR_SOLVERS, STACKED_MAX, blas_threads, solve_stacked,
+                                 solve_system, solver_threads)
 from wavebody.bem.panels import PanelArrays, generalized_normals, DOF_INDEX
 from wavebody.bem.rankine_matrices import rankine_influence
 from wavebody.bem.results import DOF_NAMES, RawResults
@@ -33,7 +34,7 @@ from wavebody.errors import SolverError
 from wavebody.mesh.mesh import Mesh
 from wavebody.post.kochin import far_field_damping, kochin_angles, kochin_functions, newman_damping
 from wavebody.waves.dispersion import wavenumber
-from wavebody.waves.incident import incident_gradient, incident_potential
+from wavebody.waves.incident import panel_incident_fields
 
 log = logging.getLogger(__name__)
 
@@ -70,6 +71,13 @@ def _potentials(formulation: str, s: np.ndarray, x: np.ndarray, vn: np.ndarray, 
     sigma = solve_system(x, vn.astype(np.result_type(x.dtype, vn.dtype)), label=label, method=method, rtol=rtol,
                          shift=0.5, memory=memory)
     return s @ sigma
+
+
+def _potentials_stacked(formulation: str, s: np.ndarray, x: np.ndarray, vn: np.ndarray, label: str) -> np.ndarray:
+    """:func:`_potentials` for a stack of small systems (c, n, n) with Neumann data (c, n, m)."""
+    if formulation == "direct":
+        return solve_stacked(x, np.matmul(s, vn), label=label, shift=0.5)
+    return np.matmul(s, solve_stacked(x, vn.astype(np.result_type(x.dtype, vn.dtype)), label=label, shift=0.5))
 
 
 class _Block:
@@ -193,13 +201,15 @@ def _parts(matrices) -> list:
     return matrices if isinstance(matrices, list) else [matrices]
 
 
-def _split_solve(solver, parts_matrices, rhs: np.ndarray, sym: Planes | Rotation | None):
+def _split_solve(solver, parts_matrices, rhs: np.ndarray, sym: Planes | Rotation | None, stacked=None):
     """Solve block by block: ``solver(s, x, v)`` on each character's part of ``rhs``; joined back.
 
     ``sym`` is the group (:class:`~wavebody.bem.symmetry.Planes`, :class:`~wavebody.bem.symmetry.Rotation`)
     or None. ``solver`` returns one array or a tuple of arrays (hull and lid unknowns), each
-    joined. Real data (the zero- and infinite-frequency limits) give a real solution also with the
-    complex characters of a rotation (their imaginary parts are rounding)."""
+    joined. ``stacked(S, X, V)``, if given, solves all the parts at once on (c, n, n) stacks; it is
+    used when the parts are of one size of at most :data:`~wavebody.bem.linear.STACKED_MAX`
+    unknowns. Real data (the zero- and infinite-frequency limits) give a real solution also with
+    the complex characters of a rotation (their imaginary parts are rounding)."""
     if sym is None:
         with blas_threads(solver_threads()):
             return solver(*parts_matrices[0], rhs)
@@ -210,6 +220,11 @@ def _split_solve(solver, parts_matrices, rhs: np.ndarray, sym: Planes | Rotation
         return out.real.copy() if real and np.iscomplexobj(out) else out
 
     parts = list(zip(parts_matrices, sym.split(rhs)))
+    shapes = {(m[0].shape, m[1].shape, v.shape) for m, v in parts}
+    if stacked is not None and len(shapes) == 1 and parts[0][0][1].shape[0] <= STACKED_MAX:
+        with blas_threads(1):
+            return joined(list(stacked(np.stack([m[0] for m, _ in parts]), np.stack([m[1] for m, _ in parts]),
+                                       np.stack([v for _, v in parts]))))
     if rhs.shape[0] // len(parts) < SMALL_SYSTEM:
         results = _small_systems(solver, parts)
     else:
@@ -549,7 +564,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
                 sign = 1.0 if w == 0.0 else -1.0
                 if sym is not None:
                     phi = _split_solve(lambda s, x, v: _potentials(formulation, s, x, v, label, linear_solver),
-                                       hull.limit_matrices(sign), nrm, sym)
+                                       hull.limit_matrices(sign), nrm, sym,
+                                       stacked=lambda s, x, v: _potentials_stacked(formulation, s, x, v, label))
                 else:
                     s0, s1, x0, x1 = hull.parts
                     s = -(s0 + sign * s1) / (4 * np.pi)
@@ -568,17 +584,16 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             extra = newman_headings(k, radius) if diagnostics else np.zeros(0)
             heads = np.concatenate([betas, extra])
             # Neumann data: radiation (n_j) and diffraction (-dphi_I/dn, panel-averaged over the Gauss rule)
-            grads = np.stack([incident_gradient(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
-            dphi_dn = np.einsum("bnqk,nk,nq->bn", grads, p.normals, p.qweights) / p.areas[None, :]
-            phi_inc = np.stack([incident_potential(p.qpoints, w, k, b, g=g, water_depth=water_depth) for b in heads])
-            phi_inc_mean = np.einsum("bnq,nq->bn", phi_inc, p.qweights) / p.areas[None, :]
+            phi_inc_mean, dphi_dn = panel_incident_fields(p.qpoints, p.qweights, p.normals, p.areas, w, k, heads, g=g,
+                                                          water_depth=water_depth)
             rhs = np.concatenate([nrm.astype(complex), -dphi_dn.T], axis=1)
             # tolerance per column: the loads' columns, then Newman's extra headings
             rtol = np.concatenate([np.full(nd + nb, DEFAULT_RTOL), np.full(extra.size, DIAGNOSTIC_RTOL)])
             def hull_only(s, x, v):
                 return _potentials(formulation, s, x, v, label, linear_solver, rtol, memory)
 
-            phi = _split_solve(hull_only, mats, rhs, sym)
+            phi = _split_solve(hull_only, mats, rhs, sym,
+                               stacked=lambda s, x, v: _potentials_stacked(formulation, s, x, v, label))
             loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
             mu = None
             near = bool(np.any(np.abs(big_k - irregular) <= LID_BAND * irregular))

@@ -53,3 +53,47 @@ def incident_gradient(points: np.ndarray, omega: float, k: float, beta: float, *
     phase = np.exp(1j * k * (p[..., 0] * cb + p[..., 1] * sb))
     amp = -1j * g / omega * phase
     return np.stack([amp * zf * 1j * k * cb, amp * zf * 1j * k * sb, amp * dzf], axis=-1)
+
+
+def panel_incident_fields(qpoints: np.ndarray, qweights: np.ndarray, normals: np.ndarray, areas: np.ndarray,
+                          omega: float, k: float, headings: np.ndarray, *, g: float,
+                          water_depth: float) -> tuple[np.ndarray, np.ndarray]:
+    """Panel averages of phi_I and of dphi_I/dn for several headings at once.
+
+    Parameters
+    ----------
+    qpoints : (n, q, 3) float
+        Quadrature points of the n panels (m).
+    qweights : (n, q) float
+        Their weights (m^2; they sum to the panel areas).
+    normals : (n, 3) float
+        Panel normals.
+    areas : (n,) float
+        Panel areas (m^2).
+    omega, k : float
+        Angular frequency (rad/s) and wavenumber (rad/m) satisfying the dispersion relation.
+    headings : (b,) float
+        Directions of propagation (rad).
+
+    Returns
+    -------
+    phi_mean : (b, n) complex
+        (1/A_j) int_j phi_I dS (m^2/s per metre of amplitude).
+    dphi_dn : (b, n) complex
+        (1/A_j) int_j grad phi_I . n_j dS (m/s per metre of amplitude).
+
+    Notes
+    -----
+    The same values as :func:`incident_potential` and :func:`incident_gradient` summed over the
+    quadrature rule, with the depth profile evaluated once for all headings and
+    grad phi_I . n = -(i g / omega) e^{i k (x cos b + y sin b)} [i k Z (n_x cos b + n_y sin b) + Z' n_z].
+    """
+    betas = np.asarray(headings, dtype=float).ravel()
+    zf, dzf = _depth_profile(k, qpoints[..., 2], water_depth)
+    cb, sb = np.cos(betas), np.sin(betas)
+    phase = np.exp(1j * k * (qpoints[None, :, :, 0] * cb[:, None, None] + qpoints[None, :, :, 1] * sb[:, None, None]))
+    amp = -1j * g / omega / areas
+    wz = np.einsum("bnq,nq->bn", phase, qweights * zf) * amp  # (1/A) int Z e^{i k x.beta} (times amp)
+    wdz = np.einsum("bnq,nq->bn", phase, qweights * dzf) * amp
+    horizontal = normals[None, :, 0] * cb[:, None] + normals[None, :, 1] * sb[:, None]
+    return wz, 1j * k * horizontal * wz + normals[None, :, 2] * wdz
