@@ -274,7 +274,17 @@ def _cli_singular(ctx: Ctx) -> list[str]:
         m[1] = m[0]
         return real(m, rhs, label=label)
 
+    real_stacked = linear.solve_stacked
+
+    def singular_stacked(matrices, rhs, *, label="", shift=0.0):  # the small blocks of a symmetric body
+        m = np.array(matrices)
+        m[:, 1] = m[:, 0]  # rows 0 and 1 of m + shift I equal
+        m[:, 1, 0] += shift
+        m[:, 1, 1] -= shift
+        return real_stacked(m, rhs, label=label, shift=shift)
+
     ctx.monkeypatch.setattr("wavebody.bem.linear.factor_and_solve", singular)
+    ctx.monkeypatch.setattr("wavebody.bem.solver.solve_stacked", singular_stacked)
     return write_case(ctx, body='mesh = { shape = "sphere", radius = 1.0, center = [0, 0, -2], panels = 60 }',
                       waves="omega = [inf]")
 
@@ -288,7 +298,15 @@ def _cli_nan(ctx: Ctx) -> list[str]:
         b[3, 0] = np.nan
         return real(matrix, b, label=label)
 
+    real_stacked = linear.solve_stacked
+
+    def poisoned_stacked(matrices, rhs, *, label="", shift=0.0):  # the small blocks of a symmetric body
+        b = np.array(rhs)
+        b[0, 3, 0] = np.nan
+        return real_stacked(matrices, b, label=label, shift=shift)
+
     ctx.monkeypatch.setattr("wavebody.bem.linear.factor_and_solve", poisoned)
+    ctx.monkeypatch.setattr("wavebody.bem.solver.solve_stacked", poisoned_stacked)
     return write_case(ctx, body='mesh = { shape = "sphere", radius = 1.0, center = [0, 0, -2], panels = 60 }',
                       waves="omega = [inf]")
 

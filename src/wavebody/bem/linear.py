@@ -222,12 +222,12 @@ def solve_stacked(matrices: np.ndarray, rhs: np.ndarray, *, label: str = "", shi
     worst = int(np.argmin(rcond))
     if not rcond[worst] >= SINGULAR_RCOND:
         raise SolverError(
-            f"{where}: the boundary-element system {worst} of {a.shape[0]} is singular (reciprocal condition "
-            f"number {rcond[worst]:.1e} < {SINGULAR_RCOND:.0e}, {a.shape[1]} unknowns); {_HINT}")
+            f"{where}: the boundary-element system is singular (block {worst} of {a.shape[0]}: reciprocal "
+            f"condition number {rcond[worst]:.1e} < {SINGULAR_RCOND:.0e}, {a.shape[1]} unknowns); {_HINT}")
     if rcond[worst] < ILL_CONDITIONED_RCOND:
         logger.warning(
-            "%s: the boundary-element system %d of %d is ill-conditioned (reciprocal condition number %.1e): about "
-            "%d significant digits may be lost; %s", where, worst, a.shape[0], rcond[worst],
+            "%s: the boundary-element system is ill-conditioned (block %d of %d: reciprocal condition number %.1e): "
+            "about %d significant digits may be lost; %s", where, worst, a.shape[0], rcond[worst],
             int(-math.log10(rcond[worst])), _HINT)
     x = np.matmul(inverse, b)
     x += np.matmul(inverse, b - np.matmul(full, x))  # one step of refinement: as accurate as an LU solve

@@ -164,7 +164,7 @@ evaluation about 3.2x the deep-water kernel on BEM-like points (was 5-6x).
 Implementation notes: the kernel and its small helpers are inlined
 (``inline="always"``: passing the 15 table fields to a non-inlined call cost
 about as much as the deep-water kernel), the Chebyshev bases live on the stack
-(:func:`_stack_buffer`, no heap allocation per call), the fits are zero padded
+(:func:`wavebody.green.chebyshev.stack_buffer`, no heap allocation per call), the fits are zero padded
 to compile-time row widths so that the sums vectorise, and
 :math:`\cosh k(z+h)` costs one exponential.  The inner region still calls
 the deep-water kernel; folding its smooth part into the :math:`S_1` fit is the
@@ -186,12 +186,11 @@ from typing import NamedTuple
 
 import numpy as np
 import scipy.special as sp
-from numba import carray, njit, prange, types
-from numba.core import cgutils
-from numba.extending import intrinsic
+from numba import carray, njit, prange
 
 from wavebody.errors import SolverError
 from wavebody.green.bessel import j0j1, jy01
+from wavebody.green.chebyshev import chebyshev_values as _cheb_fill, stack_buffer as _stack_buffer
 from wavebody.green.evanescent import evanescent_roots, propagating_root
 from wavebody.green.infinite_depth import load_deep_water_table, wave_term
 from wavebody.green.modified_bessel import k0k1
@@ -680,43 +679,6 @@ def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81) -> F
 # ----------------------------------------------------------------------------
 # kernel (numba)
 # ----------------------------------------------------------------------------
-@intrinsic
-def _stack_buffer(typingctx, size):
-    """Pointer to ``size`` float64 on the stack of the calling function (no heap allocation).
-
-    ``size`` must be a compile-time constant; the memory is reserved once in
-    the entry block of the (inlined-into) function, so calling this in a loop
-    does not grow the stack.
-    """
-    if not isinstance(size, types.IntegerLiteral):
-        return None
-    n = size.literal_value
-
-    def codegen(context, builder, sig, args):
-        return cgutils.alloca_once(builder, context.get_value_type(types.float64), size=n)
-
-    return types.CPointer(types.float64)(size), codegen
-
-
-@njit(inline="always", **_JIT)
-def _cheb_fill(buf, off, t, n):
-    r"""Store :math:`T_0(t), \dots, T_{n-1}(t)` in ``buf[off:off + n]``.
-
-    Even and odd indices by the two-step recurrence
-    :math:`T_{j+2} = 2T_2 T_j - T_{j-2}` (two independent chains, half the
-    latency of the one-step recurrence; stable since :math:`|T_2| \le 1`).
-    """
-    t2 = 2.0 * t * t - 1.0
-    buf[off] = 1.0
-    buf[off + 1] = t
-    buf[off + 2] = t2
-    buf[off + 3] = t * (2.0 * t2 - 1.0)
-    w = 2.0 * t2
-    for j in range(4, n, 2):
-        buf[off + j] = w * buf[off + j - 2] - buf[off + j - 4]
-        buf[off + j + 1] = w * buf[off + j - 1] - buf[off + j - 3]
-
-
 def _make_triple(width):
     """Tensor Chebyshev sum with a compile-time row width (fully vectorised inner loop)."""
 
@@ -753,7 +715,7 @@ def _make_triple(width):
 
 #: padded row widths of ``c1`` (a0 direction) and ``c2`` (v^2 direction)
 WIDTH_1 = 32
-WIDTH_2 = 16
+WIDTH_2 = 24
 _triple1 = _make_triple(WIDTH_1)
 _triple2 = _make_triple(WIDTH_2)
 
@@ -813,7 +775,7 @@ def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, len1, len2, 
     pt = amp * cz * dct
     if rr < meta[_M_RF]:
         buf = carray(_stack_buffer(96), (96,))  # 3 * MAX_TERMS (a literal for the intrinsic)
-        acc = carray(_stack_buffer(84), (84,))  # 3 * max(WIDTH_1, WIDTH_2)
+        acc = carray(_stack_buffer(96), (96,))  # 3 * max(WIDTH_1, WIDTH_2)
         a0 = -(zz + zt)
         v = zz - zt
         u = v * v

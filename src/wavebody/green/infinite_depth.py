@@ -99,9 +99,10 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit, prange
+from numba import carray, njit, prange
 
 from wavebody.green.bessel import j0j1, jy01
+from wavebody.green.chebyshev import chebyshev_values as _cheb_fill, stack_buffer as _stack_buffer
 
 __all__ = ["DeepWaterTable", "load_deep_water_table", "wave_term", "wave_term_arrays"]
 
@@ -151,63 +152,49 @@ def load_deep_water_table() -> DeepWaterTable:
             meta=np.ascontiguousarray(data["meta"], dtype=np.float64),
             lut=np.ascontiguousarray(data["lut"], dtype=np.int64),
             rings=np.ascontiguousarray(data["rings"], dtype=np.float64),
-            coef=np.ascontiguousarray(data["coef"], dtype=np.float64),
+            coef=_padded_rows(np.asarray(data["coef"], dtype=np.float64)),
         )
 
 
-@njit(**_JIT)
+#: row width of the coefficient table in memory (the degree + 1 = 11 columns, padded: the
+#: product-sum of :func:`_cheb2_pair` then compiles to full-width vector instructions)
+ROW_WIDTH = 12
+
+
+def _padded_rows(coef: np.ndarray) -> np.ndarray:
+    """``coef`` (patches, 2, n, n) with each row zero padded to :data:`ROW_WIDTH` columns."""
+    out = np.zeros(coef.shape[:3] + (ROW_WIDTH,))
+    out[..., : coef.shape[3]] = coef
+    return out
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"}, error_model="numpy", nogil=True)
 def _cheb2_pair(coef, p, s, t):
     r"""Evaluate both Chebyshev series of patch ``p`` at local (s, t).
 
-    The series are :math:`\sum_{i + j < n} c_{ij} T_i(s) T_j(t)`
-    (total-degree truncation; the table stores zeros for :math:`i + j \ge n`).
-    Nested Clenshaw: for each radial index :math:`i` the inner sum
-    :math:`v_i = \sum_{j < n - i} c_{ij} T_j(t)`, then
-    :math:`\sum_i v_i T_i(s)`.  The two functions are interleaved for
-    instruction-level parallelism, and every step is written as
-    :math:`2t\,b_1 + (c - b_2)` to shorten the dependency chain.
+    The series are :math:`\sum_{i + j < n} c_{ij} T_i(s) T_j(t)` (total-degree truncation; the
+    table stores zeros for :math:`i + j \ge n` and in the padding columns).  The basis values
+    :math:`T_j(t)` (:data:`ROW_WIDTH` of them) and :math:`T_i(s)` go to a stack buffer, then each
+    row is a dot product with :math:`T_j(t)` (independent multiply-adds, vectorised: re-association
+    is allowed, the sums are well conditioned since :math:`|T| \le 1`) and the rows are summed with
+    the weights :math:`T_i(s)`.
     """
     n = coef.shape[2]
-    t2 = 2.0 * t
-    s2 = 2.0 * s
-    a1 = 0.0
-    a2 = 0.0
-    b1 = 0.0
-    b2 = 0.0
-    for i in range(n - 1, 0, -1):
-        c1 = 0.0
-        c2 = 0.0
-        d1 = 0.0
-        d2 = 0.0
-        for j in range(n - 1 - i, 0, -1):
-            c0 = t2 * c1 + (coef[p, 0, i, j] - c2)
-            d0 = t2 * d1 + (coef[p, 1, i, j] - d2)
-            c2 = c1
-            c1 = c0
-            d2 = d1
-            d1 = d0
-        vq = t * c1 + (coef[p, 0, i, 0] - c2)
-        vx = t * d1 + (coef[p, 1, i, 0] - d2)
-        a0 = s2 * a1 + (vq - a2)
-        b0 = s2 * b1 + (vx - b2)
-        a2 = a1
-        a1 = a0
-        b2 = b1
-        b1 = b0
-    c1 = 0.0
-    c2 = 0.0
-    d1 = 0.0
-    d2 = 0.0
-    for j in range(n - 1, 0, -1):
-        c0 = t2 * c1 + (coef[p, 0, 0, j] - c2)
-        d0 = t2 * d1 + (coef[p, 1, 0, j] - d2)
-        c2 = c1
-        c1 = c0
-        d2 = d1
-        d1 = d0
-    vq = t * c1 + (coef[p, 0, 0, 0] - c2)
-    vx = t * d1 + (coef[p, 1, 0, 0] - d2)
-    return s * a1 + (vq - a2), s * b1 + (vx - b2)
+    buf = carray(_stack_buffer(24), (24,))  # 2 * ROW_WIDTH (a literal for the intrinsic)
+    _cheb_fill(buf, 0, s, ROW_WIDTH)
+    _cheb_fill(buf, ROW_WIDTH, t, ROW_WIDTH)
+    r0 = 0.0
+    r1 = 0.0
+    for i in range(n):
+        a0 = 0.0
+        a1 = 0.0
+        for j in range(ROW_WIDTH):
+            w = buf[ROW_WIDTH + j]
+            a0 += coef[p, 0, i, j] * w
+            a1 += coef[p, 1, i, j] * w
+        r0 += a0 * buf[i]
+        r1 += a1 * buf[i]
+    return r0, r1
 
 
 @njit(**_JIT)

@@ -36,7 +36,7 @@ def test_a_singular_system_is_named():
     a, b = _stack()
     a[3] = 0.0
     a[3, :, 0] = 1.0  # rank one
-    with pytest.raises(SolverError, match=r"omega = 2 rad/s: the boundary-element system 3 of 7 is singular"):
+    with pytest.raises(SolverError, match=r"omega = 2 rad/s: the boundary-element system is singular \(block 3 of 7"):
         solve_stacked(a, b, label="omega = 2 rad/s")
 
 
