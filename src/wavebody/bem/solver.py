@@ -125,12 +125,13 @@ class _Block:
             del s_c, x_c
         self.s_rankine, self.x_rankine = s_r, x_r
 
-    def matrices(self, k: float, tab, ftab):
-        """(S, X) complex at the quadrature wavenumber ``k`` with the given kernel tables."""
+    def matrices(self, k: float, tab, ftab, vn: np.ndarray | None = None):
+        """(S, X) complex at the quadrature wavenumber ``k`` with the given kernel tables; with
+        ``vn`` (n_src, c), (S @ vn, X) without storing S."""
         f, s = self.field, self.src
         return self._wave(k, f.centers, f.normals, s.centers, s.normals, s.areas, s.radii, s.corners, s.qpoints,
                           s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab,
-                          self.pair_symmetric)
+                          self.pair_symmetric, vn)
 
 
 def _images(field: PanelArrays, sym: Planes | Rotation) -> list[PanelArrays]:
@@ -284,7 +285,7 @@ def _symmetric_lid(mesh: Mesh, work: Mesh, lid: Mesh | None, sym: Planes | Rotat
     return sym, work, lid
 
 
-def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.ndarray, big_k: float,
+def _potentials_with_lid(s_vn: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.ndarray, big_k: float,
                          label: str, method: str = "auto", rtol: float | np.ndarray = DEFAULT_RTOL,
                          memory: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Hull potentials phi and the lid's auxiliary potential psi from the extended integral equation.
@@ -304,6 +305,8 @@ def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.
     less than a source layer with a first-kind lid equation (about 0.3 % against 1 % in the
     cylinder's surge added mass near nu = 4 on 1200 panels).
 
+    ``s_vn`` is the hull's S @ vn (the hull's S itself is not needed), ``x`` its D (kept).
+
     Returns
     -------
     phi : (n, m) complex
@@ -315,12 +318,12 @@ def _potentials_with_lid(s: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.
     s_sl, _ = lid_blocks["SL"]
     s_ls, x_ls = lid_blocks["LS"]
     s_ll, _ = lid_blocks["LL"]
-    n, m = s.shape[0], s_ll.shape[0]
+    n, m = x.shape[0], s_ll.shape[0]
     top = np.concatenate([x, big_k * s_sl], axis=1)
     top[np.diag_indices(n)] += 0.5
     bottom = np.concatenate([x_ls, big_k * s_ll - np.eye(m)], axis=1)
     matrix = np.concatenate([top, bottom], axis=0)
-    rhs = np.concatenate([s @ vn, s_ls @ vn], axis=0)
+    rhs = np.concatenate([s_vn, s_ls @ vn], axis=0)
     solution = solve_system(matrix, rhs, label=label, method=method, rtol=rtol, overwrite=True, memory=memory)
     return solution[:n], big_k * solution[n:]
 
@@ -579,7 +582,6 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             k = float(wavenumber(w, water_depth, g))
             ftab = tuple(prepare_finite_depth(w, water_depth, g)) if finite else ftab_deep
             kq = max(k, big_k)
-            mats = _parts(hull.matrices(kq, tab, ftab))
             # the user's headings, then (for Newman's relation) a uniform set over the full circle
             extra = newman_headings(k, radius) if diagnostics else np.zeros(0)
             heads = np.concatenate([betas, extra])
@@ -589,20 +591,35 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             rhs = np.concatenate([nrm.astype(complex), -dphi_dn.T], axis=1)
             # tolerance per column: the loads' columns, then Newman's extra headings
             rtol = np.concatenate([np.full(nd + nb, DEFAULT_RTOL), np.full(extra.size, DIAGNOSTIC_RTOL)])
-            def hull_only(s, x, v):
-                return _potentials(formulation, s, x, v, label, linear_solver, rtol, memory)
+            lid_possible = lid_panels is not None and big_k >= k_lid
+            if sym is None and formulation == "direct":
+                # S is never stored: the assembly forms S @ rhs (memory: X and the Rankine sums only);
+                # the LU may factor X in place unless the lid may need it again
+                sv, x = hull.matrices(kq, tab, ftab, rhs)
+                mats = [(sv, x)]
+                with blas_threads(solver_threads()):
+                    phi = solve_system(x, sv, label=label, method=linear_solver, rtol=rtol, shift=0.5,
+                                       overwrite=not lid_possible, memory=memory)
+            else:
+                mats = _parts(hull.matrices(kq, tab, ftab))
 
-            phi = _split_solve(hull_only, mats, rhs, sym,
-                               stacked=lambda s, x, v: _potentials_stacked(formulation, s, x, v, label))
+                def hull_only(s, x, v):
+                    return _potentials(formulation, s, x, v, label, linear_solver, rtol, memory)
+
+                phi = _split_solve(hull_only, mats, rhs, sym,
+                                   stacked=lambda s, x, v: _potentials_stacked(formulation, s, x, v, label))
             loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
             mu = None
             near = bool(np.any(np.abs(big_k - irregular) <= LID_BAND * irregular))
-            if lid_panels is not None and big_k >= k_lid and (near or _haskind_flag(loads, dofs, size)):
+            if lid_possible and (near or _haskind_flag(loads, dofs, size)):
                 # near an irregular frequency: solve again with the lid (extended integral equation)
                 lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in blocks.items()}
                 per_part = [(s, x, {key: m[c] for key, m in lid_mats.items()}) for c, (s, x) in enumerate(mats)]
+                formed = sym is None  # the first entry of each part is S @ rhs already
+
                 def with_lid(s, x, lb, v):
-                    return _potentials_with_lid(s, x, lb, v, big_k, label, linear_solver, rtol, memory)
+                    return _potentials_with_lid(s if formed else s @ v, x, lb, v, big_k, label, linear_solver, rtol,
+                                                memory)
 
                 phi, mu = _split_solve(with_lid, per_part, rhs, sym)
                 loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])

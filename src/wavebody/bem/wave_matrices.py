@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import functools
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -162,9 +163,8 @@ def _centroid_pair(i, j, k, fpoints, fnormals, centers, normals, areas, want_d, 
     return areas[j] * val, areas[j] * x_ij, areas[i] * val, areas[i] * x_ji
 
 
-@njit(cache=True, parallel=True)
 def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
-                   x_rankine, want_d, finite, tab, ftab, pair_symmetric=False):
+                   x_rankine, want_d, finite, tab, ftab, pair_symmetric=False, vn=None):
     """Full influence matrices at one frequency.
 
     Parameters
@@ -187,15 +187,47 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
         whose two directions both take the centroid rule is evaluated once for both entries
         (the kernel depends on R, z and zeta only, and the two directions swap z and zeta), which
         halves the kernel evaluations of the distant pairs.
+    vn : (n, c) complex, optional
+        If given, S is not stored: the product S @ vn is formed entry by entry instead (the
+        right-hand side of the direct formulation; saves an N x N complex array).
 
     Returns
     -------
-    (S, X) complex (m, n): S_ij = int_j G(x_i, xi) dS and X_ij = int_j dG/dn_xi dS (direct) or
-    n_i . grad_x int_j G dS (source).
+    S : (m, n) complex, or S @ vn (m, c) if ``vn`` is given
+        S_ij = int_j G(x_i, xi) dS.
+    X : (m, n) complex
+        X_ij = int_j dG/dn_xi dS (direct) or n_i . grad_x int_j G dS (source).
     """
     m = fpoints.shape[0]
+    store_s = vn is None
+    if store_s:
+        vn = np.zeros((centers.shape[0], 0), dtype=np.complex128)
+    vn = np.ascontiguousarray(vn, dtype=np.complex128)
+    # one accumulator per numba thread (tiles of one row block run on different threads)
+    acc = np.zeros((0 if store_s else numba.config.NUMBA_NUM_THREADS, m, vn.shape[1]), dtype=np.complex128)
+    s_out, x_out = _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                                   s_rankine, x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc)
+    return (s_out if store_s else acc.sum(axis=0)), x_out
+
+
+@njit(cache=True, inline="always")
+def _store(s_out, acc, vn, store_s, tid, i, j, value):
+    """S_ij = ``value``: stored, or added to row i of this thread's S @ vn."""
+    if store_s:
+        s_out[i, j] = value
+    else:
+        for c in range(vn.shape[1]):
+            acc[tid, i, c] += value * vn[j, c]
+
+
+@njit(cache=True, parallel=True)
+def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
+                    x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc):
+    """:func:`wave_influence` (``vn`` with no columns: store S; else accumulate S @ vn in ``acc``)."""
+    m = fpoints.shape[0]
     n = centers.shape[0]
-    s_out = np.empty((m, n), dtype=np.complex128)
+    store_s = vn.shape[1] == 0
+    s_out = np.empty((m, n) if store_s else (0, 0), dtype=np.complex128)
     x_out = np.empty((m, n), dtype=np.complex128)
     if pair_symmetric and m == n:
         # tiles (I, J), I <= J, of TILE x TILE entries: entry (i, j) and its transpose (j, i) are
@@ -209,6 +241,7 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
                 tiles[t, 1] = bj
                 t += 1
         for t in prange(tiles.shape[0]):
+            tid = numba.get_thread_id()
             bi = tiles[t, 0]
             bj = tiles[t, 1]
             i_end = min(n, (bi + 1) * TILE)
@@ -218,7 +251,7 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
                 if bi == bj:
                     ws, wx = _entry(i, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
                                     qpoints, qweights, want_d, finite, tab, ftab)
-                    s_out[i, i] = -(s_rankine[i, i] + ws) / FOUR_PI
+                    _store(s_out, acc, vn, store_s, tid, i, i, -(s_rankine[i, i] + ws) / FOUR_PI)
                     x_out[i, i] = -(x_rankine[i, i] + wx) / FOUR_PI
                     j_start = i + 1
                 ri = radii[i]
@@ -234,12 +267,13 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
                                             qpoints, qweights, want_d, finite, tab, ftab)
                         s_ji, x_ji = _entry(j, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
                                             qpoints, qweights, want_d, finite, tab, ftab)
-                    s_out[i, j] = -(s_rankine[i, j] + s_ij) / FOUR_PI
+                    _store(s_out, acc, vn, store_s, tid, i, j, -(s_rankine[i, j] + s_ij) / FOUR_PI)
                     x_out[i, j] = -(x_rankine[i, j] + x_ij) / FOUR_PI
-                    s_out[j, i] = -(s_rankine[j, i] + s_ji) / FOUR_PI
+                    _store(s_out, acc, vn, store_s, tid, j, i, -(s_rankine[j, i] + s_ji) / FOUR_PI)
                     x_out[j, i] = -(x_rankine[j, i] + x_ji) / FOUR_PI
         return s_out, x_out
     for i in prange(m):
+        tid = numba.get_thread_id()
         xi = fpoints[i, 0]
         yi = fpoints[i, 1]
         zi = fpoints[i, 2]
@@ -253,6 +287,6 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
             else:
                 ws, wx = _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
                                 qweights, want_d, finite, tab, ftab)
-            s_out[i, j] = -(s_rankine[i, j] + ws) / FOUR_PI
+            _store(s_out, acc, vn, store_s, tid, i, j, -(s_rankine[i, j] + ws) / FOUR_PI)
             x_out[i, j] = -(x_rankine[i, j] + wx) / FOUR_PI
     return s_out, x_out
