@@ -97,6 +97,11 @@ def _check_finite(a: np.ndarray, b: np.ndarray, where: str) -> None:
         raise SolverError(f"{where}: the right-hand side has non-finite entries: {_first_bad(b)}")
 
 
+def _norm1(a: np.ndarray, block: int = 512) -> float:
+    """The 1-norm (largest column sum of |a|), by blocks of columns (no N x N temporary)."""
+    return max(float(np.abs(a[:, j:j + block]).sum(axis=0).max()) for j in range(0, a.shape[1], block))
+
+
 def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") -> np.ndarray:
     """Solve ``matrix @ x = rhs`` for all columns of ``rhs`` with one LU factorisation.
 
@@ -135,15 +140,20 @@ def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") ->
     if b.ndim not in (1, 2) or b.shape[0] != a.shape[0]:
         raise SolverError(f"{where}: the right-hand side has shape {b.shape}, the matrix {a.shape}")
     _check_finite(a, b, where)
-    anorm = float(np.abs(a).sum(axis=0).max())  # the 1-norm, taken before the factors overwrite a
-    getrf, gecon = get_lapack_funcs(("getrf", "gecon"), (a,))
-    lu, piv, info = getrf(a, overwrite_a=True)
+    anorm = _norm1(a)  # taken before the factors overwrite a
+    # LAPACK works in Fortran order: a C-ordered matrix is factored as its transpose (a view, so
+    # the factors overwrite it in place instead of a copy being made), A^T = P L U, and A x = b is
+    # solved with the transposed factors; the 1-norm condition of A is the inf-norm one of A^T
+    transposed = a.flags.c_contiguous and not a.flags.f_contiguous
+    work = a.T if transposed else a
+    getrf, gecon = get_lapack_funcs(("getrf", "gecon"), (work,))
+    lu, piv, info = getrf(work, overwrite_a=True)
     if info < 0:  # pragma: no cover - an argument error inside LAPACK
         raise SolverError(f"{where}: LU factorisation failed (LAPACK getrf info = {info})")
     if info > 0:  # an exactly zero pivot
         rcond = 0.0
     else:
-        rcond, _ = gecon(lu, anorm, norm="1")
+        rcond, _ = gecon(lu, anorm, norm="I" if transposed else "1")
         rcond = float(rcond)
     if not rcond >= SINGULAR_RCOND:  # also catches a nan estimate
         raise SolverError(
@@ -154,7 +164,7 @@ def factor_and_solve(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "") ->
         logger.warning(
             "%s: the boundary-element system is ill-conditioned (reciprocal condition number %.1e): about %d "
             "significant digits may be lost; %s", where, rcond, int(-math.log10(rcond)), _HINT)
-    x = scipy.linalg.lu_solve((lu, piv), b, check_finite=False)
+    x = scipy.linalg.lu_solve((lu, piv), b, trans=1 if transposed else 0, check_finite=False)
     if not np.all(np.isfinite(x)):
         raise SolverError(f"{where}: the solution has non-finite values ({_first_bad(x)}): the system is too "
                           f"badly scaled to solve; {_HINT}")

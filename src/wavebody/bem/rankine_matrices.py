@@ -19,18 +19,38 @@ from numba import njit, prange
 from wavebody.green.rankine import panel_integrals
 
 
-@njit(cache=True, parallel=True)
 def rankine_influence(fpoints, fnormals, centers, normals, corners, radii, qpoints, qweights, mirror, z_plane,
-                      want_d):
+                      want_d, add_to=None):
     """Return (S, X) for the source 1/r (``mirror`` False) or its image in z = ``z_plane``.
 
     Rows are the field points ``fpoints`` (with normals ``fnormals``, used for K), columns the
-    panels. X is the dipole matrix D if ``want_d`` else the normal-gradient matrix K.
+    panels. X is the dipole matrix D if ``want_d`` else the normal-gradient matrix K. With
+    ``add_to = (S0, X0)`` (float (m, n) arrays) the integrals are added to those arrays in place
+    and they are returned (no new N x N arrays: the sums of the source and its images are formed
+    without holding the parts).
     """
     m = fpoints.shape[0]
     n = centers.shape[0]
-    s = np.empty((m, n))
-    x = np.empty((m, n))
+    if add_to is None:
+        s = np.empty((m, n))
+        x = np.empty((m, n))
+        add = False
+    else:
+        s, x = add_to
+        if s.shape != (m, n) or x.shape != (m, n) or s.dtype != np.float64 or x.dtype != np.float64:
+            raise ValueError(f"add_to must be two float arrays of shape {(m, n)}")
+        add = True
+    _rankine_kernel(fpoints, fnormals, centers, normals, corners, radii, qpoints, qweights, mirror, z_plane, want_d,
+                    s, x, add)
+    return s, x
+
+
+@njit(cache=True, parallel=True)
+def _rankine_kernel(fpoints, fnormals, centers, normals, corners, radii, qpoints, qweights, mirror, z_plane,
+                    want_d, s, x, add):
+    """Fill (or, with ``add``, add to) ``s`` and ``x``: see :func:`rankine_influence`."""
+    m = fpoints.shape[0]
+    n = centers.shape[0]
     sz = -1.0 if mirror else 1.0
     for i in prange(m):
         out = np.empty(5)
@@ -42,12 +62,16 @@ def rankine_influence(fpoints, fnormals, centers, normals, corners, radii, qpoin
         niz = fnormals[i, 2] * sz
         for j in range(n):
             panel_integrals(px, py, pz, corners[j], normals[j], centers[j], radii[j], qpoints[j], qweights[j], out)
-            s[i, j] = out[0]
             if want_d:
-                x[i, j] = out[4]
+                xv = out[4]
             else:
-                x[i, j] = nix * out[1] + niy * out[2] + niz * out[3]
-    return s, x
+                xv = nix * out[1] + niy * out[2] + niz * out[3]
+            if add:
+                s[i, j] += out[0]
+                x[i, j] += xv
+            else:
+                s[i, j] = out[0]
+                x[i, j] = xv
 
 
 def rankine_matrices(centers, normals, corners, radii, qpoints, qweights, want_d):

@@ -90,8 +90,9 @@ class _Block:
     pair (i, j) also serves the pair (j, i) (see :func:`wavebody.bem.wave_matrices.wave_influence`).
     """
 
-    def __init__(self, field: PanelArrays, src: PanelArrays, want_d: bool, water_depth: float, rankine=None,
-                 keep_parts: bool = False, pair_symmetric: bool = False):
+    def __init__(self, field: PanelArrays, src: PanelArrays, want_d: bool, water_depth: float,
+                 keep_parts: bool = False, pair_symmetric: bool = False,
+                 on_source: Callable[[np.ndarray], None] | None = None):
         from wavebody.bem.wave_matrices import wave_influence
 
         self._wave = wave_influence
@@ -101,28 +102,17 @@ class _Block:
         self.parts = None  # (S0, S1, X0, X1): the source and its free-surface image, if kept
         args = (field.centers, field.normals, src.centers, src.normals, src.corners, src.radii, src.qpoints,
                 src.qweights)
-        owned = rankine is None  # the sums below may then be formed in place (memory: N^2 floats each)
-        if owned:
-            s_a, x_a = rankine_influence(*args, False, 0.0, want_d)
+        s_r, x_r = rankine_influence(*args, False, 0.0, want_d)
+        if on_source is not None:  # the source part alone (the irregular-frequency estimate), before the images
+            on_source(s_r)
+        if keep_parts:  # the zero- and infinite-frequency limits need the source and its image apart
             s_b, x_b = rankine_influence(*args, True, 0.0, want_d)
-            if keep_parts:
-                self.parts = (s_a, s_b, x_a, x_b)
-                rankine = (s_a + s_b, x_a + x_b)
-            else:
-                s_a += s_b
-                x_a += x_b
-                del s_b, x_b
-                rankine = (s_a, x_a)
-        s_r, x_r = rankine
+            self.parts = (s_r, s_b, x_r, x_b)
+            s_r, x_r = s_r + s_b, x_r + x_b
+        else:  # images added in place: never more than two N x N float arrays
+            rankine_influence(*args, True, 0.0, want_d, add_to=(s_r, x_r))
         if self.finite:
-            s_c, x_c = rankine_influence(*args, True, -float(water_depth), want_d)
-            if owned:
-                s_r += s_c
-                x_r += x_c
-            else:
-                s_r = s_r + s_c
-                x_r = x_r + x_c
-            del s_c, x_c
+            rankine_influence(*args, True, -float(water_depth), want_d, add_to=(s_r, x_r))
         self.s_rankine, self.x_rankine = s_r, x_r
 
     def matrices(self, k: float, tab, ftab, vn: np.ndarray | None = None):
@@ -285,7 +275,7 @@ def _symmetric_lid(mesh: Mesh, work: Mesh, lid: Mesh | None, sym: Planes | Rotat
     return sym, work, lid
 
 
-def _potentials_with_lid(s_vn: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: np.ndarray, big_k: float,
+def _potentials_with_lid(s_vn: np.ndarray, x: np.ndarray | list, lid_blocks: dict, vn: np.ndarray, big_k: float,
                          label: str, method: str = "auto", rtol: float | np.ndarray = DEFAULT_RTOL,
                          memory: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Hull potentials phi and the lid's auxiliary potential psi from the extended integral equation.
@@ -305,7 +295,9 @@ def _potentials_with_lid(s_vn: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: 
     less than a source layer with a first-kind lid equation (about 0.3 % against 1 % in the
     cylinder's surge added mass near nu = 4 on 1200 panels).
 
-    ``s_vn`` is the hull's S @ vn (the hull's S itself is not needed), ``x`` its D (kept).
+    ``s_vn`` is the hull's S @ vn (the hull's S itself is not needed), ``x`` its D, or a list
+    holding D alone, which is emptied once D is copied into the extended matrix (so that the
+    caller's matrix is freed: peak memory).
 
     Returns
     -------
@@ -315,14 +307,24 @@ def _potentials_with_lid(s_vn: np.ndarray, x: np.ndarray, lid_blocks: dict, vn: 
         The equivalent lid source strength K psi: the field of L is that of a source layer
         -int_L G sigma, which the Kochin functions need.
     """
+    handed_over = x
+    if isinstance(x, list):
+        x = x[0]
     s_sl, _ = lid_blocks["SL"]
     s_ls, x_ls = lid_blocks["LS"]
     s_ll, _ = lid_blocks["LL"]
     n, m = x.shape[0], s_ll.shape[0]
-    top = np.concatenate([x, big_k * s_sl], axis=1)
-    top[np.diag_indices(n)] += 0.5
-    bottom = np.concatenate([x_ls, big_k * s_ll - np.eye(m)], axis=1)
-    matrix = np.concatenate([top, bottom], axis=0)
+    # filled block by block (no intermediate copies of the N x N block: peak memory)
+    matrix = np.empty((n + m, n + m), dtype=np.result_type(x.dtype, s_sl.dtype, x_ls.dtype, s_ll.dtype))
+    matrix[:n, :n] = x
+    if isinstance(handed_over, list):
+        handed_over.clear()  # the caller's only reference to X: freed once copied
+    x = None
+    matrix[np.arange(n), np.arange(n)] += 0.5
+    np.multiply(big_k, s_sl, out=matrix[:n, n:])
+    matrix[n:, :n] = x_ls
+    np.multiply(big_k, s_ll, out=matrix[n:, n:])
+    matrix[n + np.arange(m), n + np.arange(m)] -= 1.0
     rhs = np.concatenate([s_vn, s_ls @ vn], axis=0)
     solution = solve_system(matrix, rhs, label=label, method=method, rtol=rtol, overwrite=True, memory=memory)
     return solution[:n], big_k * solution[n:]
@@ -485,19 +487,25 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     nrm = generalized_normals(p, rotation_center, dofs)
     want_d = formulation == "direct"
     estimate = diagnostics and k_top >= k_lid  # the irregular-frequency estimate is wanted
+    irregular = np.zeros(0)
+
+    def estimate_irregular(hull_sources: np.ndarray | None) -> None:
+        nonlocal irregular
+        irregular = irregular_wavenumbers(mesh, water_depth=water_depth, k_max=1.2 * k_top,
+                                          hull_sources=hull_sources)
+
     if sym is not None:
         reduced = PanelArrays.from_mesh(sym.reduced(mesh))
         hull = _SymmetricBlock(reduced, reduced, sym, want_d, water_depth, keep_parts=limits)
+        if estimate:
+            estimate_irregular(None)
     else:
-        # the Rankine parts apart (N^2 floats each) only for the limits or the irregular estimate
-        hull = _Block(p, p, want_d, water_depth, keep_parts=limits or (estimate and not finite),
-                      pair_symmetric=True)
-    irregular = np.zeros(0)
-    if estimate:
-        irregular = irregular_wavenumbers(mesh, water_depth=water_depth, k_max=1.2 * k_top,
-                                          hull_sources=hull.parts[0] if sym is None and not finite else None)
-    if sym is None and not limits:
-        hull.parts = None
+        # in deep water the estimate reuses the hull's 1/r integrals (before the images are added to them)
+        reuse = estimate and not finite
+        hull = _Block(p, p, want_d, water_depth, keep_parts=limits, pair_symmetric=True,
+                      on_source=estimate_irregular if reuse else None)
+        if estimate and not reuse:
+            estimate_irregular(None)
     lid_panels = None
     if use_lid and lid is not None:
         lid_panels = PanelArrays.from_mesh(lid)
@@ -614,14 +622,19 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             if lid_possible and (near or _haskind_flag(loads, dofs, size)):
                 # near an irregular frequency: solve again with the lid (extended integral equation)
                 lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in blocks.items()}
-                per_part = [(s, x, {key: m[c] for key, m in lid_mats.items()}) for c, (s, x) in enumerate(mats)]
-                formed = sym is None  # the first entry of each part is S @ rhs already
+                if sym is None and formulation == "direct":
+                    hull_x = [x]  # handed over: freed once copied into the extended matrix
+                    mats = x = None
+                    with blas_threads(solver_threads()):
+                        phi, mu = _potentials_with_lid(sv, hull_x, {key: m[0] for key, m in lid_mats.items()}, rhs,
+                                                       big_k, label, linear_solver, rtol, memory)
+                else:
+                    per_part = [(s, x, {key: m[c] for key, m in lid_mats.items()}) for c, (s, x) in enumerate(mats)]
 
-                def with_lid(s, x, lb, v):
-                    return _potentials_with_lid(s if formed else s @ v, x, lb, v, big_k, label, linear_solver, rtol,
-                                                memory)
+                    def with_lid(s, x, lb, v):
+                        return _potentials_with_lid(s @ v, x, lb, v, big_k, label, linear_solver, rtol, memory)
 
-                phi, mu = _split_solve(with_lid, per_part, rhs, sym)
+                    phi, mu = _split_solve(with_lid, per_part, rhs, sym)
                 loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
                 lid_used[iw] = True
             added[iw], damping[iw], d_all, fk_all, h_all = loads
@@ -638,7 +651,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
                                             g=g)
             log.debug("solved %s", label)
             # drop this frequency's matrices before the next ones are assembled (peak memory)
-            mats = lid_mats = per_part = None
+            mats = lid_mats = per_part = sv = x = None
             if on_frequency is not None:
                 on_frequency(iw, pack)
 
