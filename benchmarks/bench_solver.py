@@ -3,6 +3,10 @@
 Each measurement runs in a fresh subprocess (so peak RSS is the solver's own), solves a sweep of
 frequencies for 6 radiating DOFs and 1 heading, and reports the median of the repeats. The
 accuracy column compares a33 with Hulme (1982) at the same frequencies for the hemisphere.
+"MB" is the peak RSS of the process, "MB+" that peak less the peak after the imports and a solve
+of a tiny body (the interpreter, the libraries and their compiled code): the solver's own memory,
+to compare with "2cN2 MB", two complex N x N matrices. A last table gives wavebody's finite-depth
+time over its deep-water time on the same mesh.
 
 Usage::
 
@@ -56,10 +60,35 @@ def _mesh(case: str, panels: int, symmetry: str = "none"):
     raise ValueError(case)
 
 
+def _baseline_mb(solver: str, depth: str) -> float:
+    """Peak RSS (MB) after the solver's imports and one solve of a tiny body (its compiled code
+    and caches loaded): what the table's "MB+" columns subtract."""
+    import resource
+
+    tiny = _mesh("hemisphere", 60)
+    omega = [np.sqrt(0.5 * G)]
+    h = np.inf if depth == "inf" else float(depth)
+    if solver == "wavebody":
+        from wavebody.bem.solver import solve
+
+        solve(tiny, omega=omega, rho=RHO, g=G, water_depth=h, symmetry="none")
+    elif solver == "capytaine":
+        import capytaine as cpt
+
+        body = cpt.FloatingBody(mesh=cpt.Mesh(vertices=np.array(tiny.vertices), faces=np.array(tiny.faces)),
+                                dofs=cpt.rigid_body_dofs(rotation_center=(0, 0, 0)))
+        cpt.BEMSolver().solve(cpt.RadiationProblem(body=body, radiating_dof="Heave", omega=omega[0], rho=RHO, g=G,
+                                                   water_depth=h), _check_wavelength=False)
+    else:
+        import scipy.linalg  # noqa: F401
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
 def worker(args) -> dict:
     """Run one solver on one case; print a JSON line with timings and results."""
     import resource
 
+    base_mb = _baseline_mb(args.solver, args.depth)
     mesh = _mesh(args.case, args.panels, args.symmetry)
     # frequencies at Hulme's tabulated ka (0.2, 0.4, ..., 2.0), so that the accuracy column needs no
     # interpolation of the reference
@@ -139,6 +168,7 @@ def worker(args) -> dict:
         a33 = np.full(len(kas), np.nan)
     out["time"] = float(np.median(times))
     out["peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    out["solver_mb"] = out["peak_mb"] - base_mb  # above the interpreter, the libraries and their compiled code
     norm = RHO * 2.0 / 3.0 * np.pi
     if args.case == "hemisphere" and args.depth == "inf":
         out["a33_err"] = float(np.max(np.abs(np.asarray(a33) / norm / _hulme_a33(kas) - 1)))
@@ -191,11 +221,13 @@ def main(argv=None):
         cases = [(c, n, d, y) for c in args.cases.split(",") for n in sizes for d in args.depths.split(",")
                  for y in args.symmetries.split(",")]
         nfreq, repeat = args.nfreq, args.repeat
-    header = (f"{'case':<11}{'depth':>6}{'panels':>7}{'symmetry':>9} | {'wavebody s/freq':>15}{'MB':>7} | "
+    header = (f"{'case':<11}{'depth':>6}{'panels':>7}{'symmetry':>9} | {'wavebody s/freq':>15}{'MB':>7}{'MB+':>6} | "
               f"{'capytaine s/freq':>16}"
-              f"{'MB':>7} | {'ratio':>6} | {'LU floor s':>10}{'wb/LU':>6} | {'a33 err wb':>10}{'a33 err cpt':>12}")
+              f"{'MB':>7}{'MB+':>6} | {'ratio':>6} | {'2cN2 MB':>7} | {'LU floor s':>10}{'wb/LU':>6} | "
+              f"{'a33 err wb':>10}{'a33 err cpt':>12}")
     print(header)
     print("-" * len(header))
+    times = {}
     for case, n, depth, symmetry in cases:
         wb = run("wavebody", case, n, depth, nfreq, repeat, symmetry)
         if wb.get("error") == "no symmetry":
@@ -205,13 +237,24 @@ def main(argv=None):
         f = lambda d, k, fmt: (format(d[k], fmt) if k in d else "n/a")  # noqa: E731
         ratio = f"{wb['time'] / cp['time']:.2f}" if "time" in wb and "time" in cp else "n/a"
         over = f"{wb['time'] / lu['time']:.1f}" if "time" in wb and "time" in lu else "n/a"
-        print(f"{case:<11}{depth:>6}{wb.get('panels', n):>7}{wb.get('planes', symmetry):>9} | {f(wb, 'time', '.3f'):>15}{f(wb, 'peak_mb', '.0f'):>7} | "
-              f"{f(cp, 'time', '.3f'):>16}{f(cp, 'peak_mb', '.0f'):>7} | {ratio:>6} | {f(lu, 'time', '.3f'):>10}"
+        budget = 32.0 * wb.get("panels", n) ** 2 / 2**20  # two complex N x N matrices
+        print(f"{case:<11}{depth:>6}{wb.get('panels', n):>7}{wb.get('planes', symmetry):>9} | {f(wb, 'time', '.3f'):>15}"
+              f"{f(wb, 'peak_mb', '.0f'):>7}{f(wb, 'solver_mb', '.0f'):>6} | "
+              f"{f(cp, 'time', '.3f'):>16}{f(cp, 'peak_mb', '.0f'):>7}{f(cp, 'solver_mb', '.0f'):>6} | {ratio:>6} | "
+              f"{budget:>7.0f} | {f(lu, 'time', '.3f'):>10}"
               f"{over:>6} | {f(wb, 'a33_err', '.2%'):>10}{f(cp, 'a33_err', '.2%'):>12}")
+        times[(case, n, symmetry, depth)] = wb.get("time")
         if "error" in wb:
             print("  wavebody failed:", wb["error"])
         if "error" in cp and cp["error"] != "n/a":
             print("  capytaine failed:", cp["error"])
+    finite = [(key, t) for key, t in times.items() if key[3] != "inf" and t]
+    if finite:
+        print("\nwavebody, finite depth over deep water on the same mesh (s/freq ratio):")
+        for (case, n, symmetry, depth), t in finite:
+            deep = times.get((case, n, symmetry, "inf"))
+            if deep:
+                print(f"  {case:<11}{n:>6} {symmetry:<9} h = {depth}: {t / deep:.2f}")
     return 0
 
 
