@@ -181,6 +181,7 @@ Math. 19, 57-67.
 """
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -418,16 +419,22 @@ def _cheb_nodes(n):
     return np.cos(np.pi * (np.arange(n) + 0.5) / n)
 
 
+@functools.lru_cache(maxsize=None)
+def _cheb_transform(n: int) -> np.ndarray:
+    """(n, n) matrix taking values on the n first-kind Chebyshev nodes to interpolation coefficients."""
+    m = np.outer(np.arange(n), 2 * np.arange(n) + 1) % (4 * n)
+    basis = np.cos(np.pi * m / (2.0 * n)) * (2.0 / n)
+    basis[0] *= 0.5
+    basis.flags.writeable = False
+    return basis
+
+
 def _cheb_coefficients_2d(values):
-    """Tensor interpolation coefficients from values on first-kind Chebyshev grids."""
-    out = values
-    for axis in (0, 1):
-        n = values.shape[axis]
-        m = np.outer(np.arange(n), 2 * np.arange(n) + 1) % (4 * n)
-        basis = np.cos(np.pi * m / (2.0 * n)) * (2.0 / n)
-        basis[0] *= 0.5
-        out = np.moveaxis(np.tensordot(basis, np.moveaxis(out, axis, 0), axes=(1, 0)), 0, axis)
-    return out
+    """Tensor interpolation coefficients from values on first-kind Chebyshev grids (the last two
+    axes; any leading axes are a stack)."""
+    rows = _cheb_transform(values.shape[-2])
+    cols = _cheb_transform(values.shape[-1])
+    return np.matmul(np.matmul(rows, values), cols.T)
 
 
 def _smooth_parts(nu, kappa, R, a0, u, inner):
@@ -438,8 +445,9 @@ def _smooth_parts(nu, kappa, R, a0, u, inner):
     R : ndarray (nR,)
     a0, u : ndarray
         Vertical variables of :math:`S_1` and :math:`S_2`.
-    inner : bool
-        Radial derivative with respect to :math:`R^2` (True) or :math:`R`.
+    inner : bool or (nR,) bool array
+        Radial derivative with respect to :math:`R^2` (True) or :math:`R`, per radius (both
+        patches in one call share the wavenumber rule and the vertical factors).
 
     Returns
     -------
@@ -454,15 +462,16 @@ def _smooth_parts(nu, kappa, R, a0, u, inner):
     mcoef = (mu + nu) / d
     ncoef = (mu + nu) ** 2 * np.exp(-2.0 * mu) / ((mu - nu) * d)
 
+    squared = np.broadcast_to(np.asarray(inner, dtype=bool), R.shape)[:, None]
+
     def jparts(m):
         x = np.outer(R, m)
         j0 = sp.j0(x)
-        if inner:
-            xs = np.where(x > 1e-6, x, 1.0)
-            jx = np.where(x > 1e-6, sp.j1(xs) / xs, 0.5 - x * x / 16.0)
-            jd = -0.5 * m[None, :] ** 2 * jx
-        else:
-            jd = -m[None, :] * sp.j1(x)
+        xs = np.where(x > 1e-6, x, 1.0)
+        j1 = sp.j1(xs)
+        # d/d(R^2) for the inner patch (J1(x)/x, its series near 0), d/dR for the outer
+        jx = np.where(x > 1e-6, j1 / xs, 0.5 - x * x / 16.0)
+        jd = np.where(squared, -0.5 * m[None, :] ** 2 * jx, -m[None, :] * np.where(x > 1e-6, j1, 0.0))
         return j0, jd
 
     j0m, jdm = jparts(mu)
@@ -583,12 +592,13 @@ def _fit_tables(nu, kappa):
     sr = _cheb_nodes(N_R)
     a0 = ta + 1.0  # a0 in [0, 2]
     u = 0.5 * (tu + 1.0)  # u in [0, 1]
-    # patch 0: R^2 = R_in^2 (s + 1)/2
+    # patch 0: R^2 = R_in^2 (s + 1)/2; patch 1: R = R_in + (R_s - R_in)(s + 1)/2 (one call for both)
     R0 = np.sqrt(INNER_RADIUS**2 * 0.5 * (sr + 1.0))
-    s1a, s2a = _smooth_parts(nu, kappa, R0, a0, u, inner=True)
-    # patch 1: R = R_in + (R_s - R_in)(s + 1)/2
     R1 = INNER_RADIUS + (SERIES_RADIUS - INNER_RADIUS) * 0.5 * (sr + 1.0)
-    s1b, s2b = _smooth_parts(nu, kappa, R1, a0, u, inner=False)
+    s1, s2 = _smooth_parts(nu, kappa, np.concatenate([R0, R1]), a0, u,
+                           inner=np.concatenate([np.ones(R0.size, bool), np.zeros(R1.size, bool)]))
+    s1a, s1b = s1[:, :R0.size], s1[:, R0.size:]
+    s2a, s2b = s2[:, :R0.size], s2[:, R0.size:]
     # patch 2: log R = log R_s + log(R_f / R_s)(s + 1)/2
     so = _cheb_nodes(N_RO)
     R2 = SERIES_RADIUS * np.exp(math.log(OUTER_RADIUS / SERIES_RADIUS) * 0.5 * (so + 1.0))
@@ -615,7 +625,7 @@ def _fit_tables(nu, kappa):
 
 
 def _cheb_coefficients_2d_stack(vals):
-    return np.stack([_cheb_coefficients_2d(v) for v in vals])
+    return _cheb_coefficients_2d(np.asarray(vals))
 
 
 def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81) -> FiniteDepthTable:
