@@ -92,12 +92,13 @@ class _Block:
 
     def __init__(self, field: PanelArrays, src: PanelArrays, want_d: bool, water_depth: float,
                  keep_parts: bool = False, pair_symmetric: bool = False,
-                 on_source: Callable[[np.ndarray], None] | None = None):
+                 on_source: Callable[[np.ndarray], None] | None = None, rotation_order: int = 0):
         from wavebody.bem.wave_matrices import wave_influence
 
         self._wave = wave_influence
         self.field, self.src, self.want_d = field, src, want_d
         self.pair_symmetric = bool(pair_symmetric)
+        self.rotation_order = int(rotation_order)
         self.finite = bool(np.isfinite(water_depth))
         self.parts = None  # (S0, S1, X0, X1): the source and its free-surface image, if kept
         args = (field.centers, field.normals, src.centers, src.normals, src.corners, src.radii, src.qpoints,
@@ -121,7 +122,7 @@ class _Block:
         f, s = self.field, self.src
         return self._wave(k, f.centers, f.normals, s.centers, s.normals, s.areas, s.radii, s.corners, s.qpoints,
                           s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab,
-                          self.pair_symmetric, vn)
+                          self.pair_symmetric, vn, self.rotation_order)
 
 
 def _images(field: PanelArrays, sym: Planes | Rotation) -> list[PanelArrays]:
@@ -150,7 +151,8 @@ class _SymmetricBlock:
     on the mirrored collocation points g x_i (an involution: the kernel of (i, j) serves (j, i)
     when ``field is src``). Rotation: one block for the identity and one for the collocation
     points of the n - 1 other rotations stacked (a rotation by 2 pi p / n, p != 0, is not an
-    involution for n > 2). The characters' matrices are the sums
+    involution for n > 2, but its inverse is the rotation n - p: when ``field is src`` the kernel
+    of (p, i, j) serves (n - p, j, i)). The characters' matrices are the sums
     sum_g conj(chi(g)) A(g x_i, H_j) (:meth:`~wavebody.bem.symmetry.Planes.combine`,
     :meth:`~wavebody.bem.symmetry.Rotation.combine`, the latter an FFT over the blocks).
     """
@@ -161,12 +163,15 @@ class _SymmetricBlock:
         self.sym = sym
         self.shape = (sym.order, field.n, src.n)
         images = _images(field, sym)
+        rotation = 0
         if isinstance(sym, Rotation):
             groups = [(images[:1], field is src), (images[1:], False)]
+            rotation = sym.order if field is src else 0
         else:
             groups = [([image], field is src) for image in images]
         self.blocks = [_Block(_stacked(fields), src, want_d, water_depth, keep_parts=keep_parts,
-                              pair_symmetric=pair) for fields, pair in groups if fields]
+                              pair_symmetric=pair, rotation_order=rotation if len(fields) > 1 else 0)
+                       for fields, pair in groups if fields]
 
     def _combined(self, per_block: list[np.ndarray]) -> np.ndarray:
         """The (|G|, m, n) character sums of the blocks' matrices (stacked in group order)."""

@@ -143,28 +143,31 @@ def _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, 
 
 
 @njit(cache=True, inline="always")
-def _centroid_pair(i, j, k, fpoints, fnormals, centers, normals, areas, want_d, finite, tab, ftab):
-    """Wave parts of the pairs (i, j) and (j, i) from one kernel evaluation at the centroids.
+def _centroid_pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, want_d, finite, tab, ftab):
+    """Wave parts of the entries (ri, j) and (rj, i) from one kernel evaluation at the centroids.
 
-    Valid when ``fpoints`` are the centroids under an involutive horizontal isometry (identity or
-    mirror): the two pairs then have the same horizontal distance with z and zeta swapped."""
-    dx = fpoints[i, 0] - centers[j, 0]
-    dy = fpoints[i, 1] - centers[j, 1]
+    Valid when the field point of row ``ri`` is g x_i and that of row ``rj`` is g' x_j, x the
+    centroids, with |g x_i - x_j| = |g' x_j - x_i| horizontally for a horizontal isometry g and
+    g' = g^-1 (the identity or a mirror: g' = g, ri = i, rj = j; a rotation by 2 pi p / n:
+    g' the rotation by -2 pi p / n): the two entries then have the same horizontal distance
+    with z and zeta swapped."""
+    dx = fpoints[ri, 0] - centers[j, 0]
+    dy = fpoints[ri, 1] - centers[j, 1]
     rh = np.sqrt(dx * dx + dy * dy)
-    zi = fpoints[i, 2]
+    zi = fpoints[ri, 2]
     zj = centers[j, 2]
     val, d_r, d_z, d_zeta = _kernel(rh, zi, zj, k, finite, tab, ftab)
-    x_ij = _normal_part(dx, dy, rh, d_r, d_z, d_zeta, fnormals[i, 0], fnormals[i, 1], fnormals[i, 2],
+    x_ij = _normal_part(dx, dy, rh, d_r, d_z, d_zeta, fnormals[ri, 0], fnormals[ri, 1], fnormals[ri, 2],
                         normals[j, 0], normals[j, 1], normals[j, 2], want_d)
-    ex = fpoints[j, 0] - centers[i, 0]
-    ey = fpoints[j, 1] - centers[i, 1]
-    x_ji = _normal_part(ex, ey, rh, d_r, d_zeta, d_z, fnormals[j, 0], fnormals[j, 1], fnormals[j, 2],
+    ex = fpoints[rj, 0] - centers[i, 0]
+    ey = fpoints[rj, 1] - centers[i, 1]
+    x_ji = _normal_part(ex, ey, rh, d_r, d_zeta, d_z, fnormals[rj, 0], fnormals[rj, 1], fnormals[rj, 2],
                         normals[i, 0], normals[i, 1], normals[i, 2], want_d)
     return areas[j] * val, areas[j] * x_ij, areas[i] * val, areas[i] * x_ji
 
 
 def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
-                   x_rankine, want_d, finite, tab, ftab, pair_symmetric=False, vn=None):
+                   x_rankine, want_d, finite, tab, ftab, pair_symmetric=False, vn=None, rotation_order=0):
     """Full influence matrices at one frequency.
 
     Parameters
@@ -190,6 +193,12 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
     vn : (n, c) complex, optional
         If given, S is not stored: the product S @ vn is formed entry by entry instead (the
         right-hand side of the direct formulation; saves an N x N complex array).
+    rotation_order : int
+        n >= 2 when the field points are the panel centroids rotated by 2 pi p / n about the z axis
+        for p = 1 ... n - 1, stacked (m = (n - 1) n_panels): the entry of rotation p, row i and
+        column j and that of rotation n - p, row j and column i then share one kernel evaluation
+        when both take the centroid rule (the rotations by 2 pi p / n and -2 pi p / n are
+        inverse isometries).
 
     Returns
     -------
@@ -205,8 +214,11 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
     vn = np.ascontiguousarray(vn, dtype=np.complex128)
     # one accumulator per numba thread (tiles of one row block run on different threads)
     acc = np.zeros((0 if store_s else numba.config.NUMBA_NUM_THREADS, m, vn.shape[1]), dtype=np.complex128)
+    rot = int(rotation_order)
+    if rot and fpoints.shape[0] != (rot - 1) * centers.shape[0]:
+        raise ValueError(f"rotation_order = {rot}: expected {(rot - 1) * centers.shape[0]} field points")
     s_out, x_out = _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                                   s_rankine, x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc)
+                                   s_rankine, x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc, rot)
     return (s_out if store_s else acc.sum(axis=0)), x_out
 
 
@@ -222,13 +234,50 @@ def _store(s_out, acc, vn, store_s, tid, i, j, value):
 
 @njit(cache=True, parallel=True)
 def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
-                    x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc):
+                    x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc, rotation_order):
     """:func:`wave_influence` (``vn`` with no columns: store S; else accumulate S @ vn in ``acc``)."""
     m = fpoints.shape[0]
     n = centers.shape[0]
     store_s = vn.shape[1] == 0
     s_out = np.empty((m, n) if store_s else (0, 0), dtype=np.complex128)
     x_out = np.empty((m, n), dtype=np.complex128)
+    if rotation_order >= 2:
+        # tasks (p, i), p = 1 ... n_rot // 2: row i of rotation p against every column j, paired with
+        # row j of rotation n_rot - p against column i (rotation n_rot / 2 is its own partner)
+        n_rot = rotation_order
+        half = n_rot // 2
+        for t in prange(half * n):
+            tid = numba.get_thread_id()
+            p = 1 + t // n
+            i = t % n
+            q = n_rot - p
+            ri = (p - 1) * n + i
+            j_start = 0
+            if p == q:
+                ws, wx = _entry(ri, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
+                                qweights, want_d, finite, tab, ftab)
+                _store(s_out, acc, vn, store_s, tid, ri, i, -(s_rankine[ri, i] + ws) / FOUR_PI)
+                x_out[ri, i] = -(x_rankine[ri, i] + wx) / FOUR_PI
+                j_start = i + 1
+            ri_rad = radii[i]
+            for j in range(j_start, n):
+                rj = (q - 1) * n + j
+                rmax = max(ri_rad, radii[j])
+                d_img = np.sqrt((fpoints[ri, 0] - centers[j, 0]) ** 2 + (fpoints[ri, 1] - centers[j, 1]) ** 2
+                                + (fpoints[ri, 2] + centers[j, 2]) ** 2)
+                if d_img >= 8.0 * rmax and k * rmax <= 0.5:
+                    s_ij, x_ij, s_ji, x_ji = _centroid_pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals,
+                                                            areas, want_d, finite, tab, ftab)
+                else:
+                    s_ij, x_ij = _entry(ri, j, k, fpoints, fnormals, centers, normals, areas, radii, corners,
+                                        qpoints, qweights, want_d, finite, tab, ftab)
+                    s_ji, x_ji = _entry(rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
+                                        qpoints, qweights, want_d, finite, tab, ftab)
+                _store(s_out, acc, vn, store_s, tid, ri, j, -(s_rankine[ri, j] + s_ij) / FOUR_PI)
+                x_out[ri, j] = -(x_rankine[ri, j] + x_ij) / FOUR_PI
+                _store(s_out, acc, vn, store_s, tid, rj, i, -(s_rankine[rj, i] + s_ji) / FOUR_PI)
+                x_out[rj, i] = -(x_rankine[rj, i] + x_ji) / FOUR_PI
+        return s_out, x_out
     if pair_symmetric and m == n:
         # tiles (I, J), I <= J, of TILE x TILE entries: entry (i, j) and its transpose (j, i) are
         # written in the same tile, so both stay in cache (a column of an N x N array is N pages)
@@ -260,8 +309,8 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                     d_img = np.sqrt((fpoints[i, 0] - centers[j, 0]) ** 2 + (fpoints[i, 1] - centers[j, 1]) ** 2
                                     + (fpoints[i, 2] + centers[j, 2]) ** 2)
                     if d_img >= 8.0 * rmax and k * rmax <= 0.5:
-                        s_ij, x_ij, s_ji, x_ji = _centroid_pair(i, j, k, fpoints, fnormals, centers, normals, areas,
-                                                                want_d, finite, tab, ftab)
+                        s_ij, x_ij, s_ji, x_ji = _centroid_pair(i, j, j, i, k, fpoints, fnormals, centers, normals,
+                                                                areas, want_d, finite, tab, ftab)
                     else:
                         s_ij, x_ij = _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners,
                                             qpoints, qweights, want_d, finite, tab, ftab)

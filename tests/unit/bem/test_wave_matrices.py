@@ -41,3 +41,26 @@ def test_pair_symmetric_assembly_equals_the_plain_one(depth, want_d, mirror):
         paired = _Block(field, p, want_d, depth, pair_symmetric=True).matrices(k, tab, ftab)
         for a, b in zip(plain, paired):
             assert np.abs(a - b).max() <= 1e-13 * np.abs(a).max()
+
+
+@pytest.mark.parametrize("depth", [np.inf, 3.0])
+@pytest.mark.parametrize("want_d", [True, False])
+@pytest.mark.parametrize("order, panels", [(2, 100), (5, 100), (6, 150)])
+def test_rotation_paired_assembly_equals_the_plain_one(depth, want_d, order, panels):
+    # the centroids of a sector rotated by 2 pi p / n, p = 1 ... n - 1, stacked: the entry (p, i, j)
+    # and (n - p, j, i) share one kernel evaluation; odd and even n (p = n / 2 its own partner)
+    from wavebody.bem.symmetry import Rotation
+    from wavebody.mesh.shapes import vertical_cylinder
+
+    from wavebody.bem.solver import _images, _stacked
+    from wavebody.bem.symmetry import rotation_symmetrized, sector_mesh
+
+    mesh = rotation_symmetrized(vertical_cylinder(1.0, draft=0.6, panels=panels, disk="polar"), order)
+    sector = PanelArrays.from_mesh(sector_mesh(mesh, order))
+    field = _stacked(_images(sector, Rotation(order))[1:])
+    for omega in (0.8, 4.0):
+        k, tab, ftab = _tables(omega, depth)
+        plain = _Block(field, sector, want_d, depth).matrices(k, tab, ftab)
+        paired = _Block(field, sector, want_d, depth, rotation_order=order).matrices(k, tab, ftab)
+        for a, b in zip(plain, paired):
+            assert np.abs(a - b).max() <= 1e-13 * np.abs(a).max()
