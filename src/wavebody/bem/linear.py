@@ -217,6 +217,37 @@ def solve_stacked(matrices: np.ndarray, rhs: np.ndarray, *, label: str = "", shi
     full = a.astype(np.result_type(a.dtype, b.dtype, np.float64), copy=True)
     if shift != 0.0:
         full[:, np.arange(a.shape[1]), np.arange(a.shape[1])] += shift
+    # halves of the stack on two threads (numpy's LAPACK and matrix products release the GIL)
+    workers = min(solver_threads(), 2) if a.shape[0] >= 8 else 1
+    if workers > 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        cut = a.shape[0] // 2
+        with ThreadPoolExecutor(max_workers=2) as pool:
+            parts = list(pool.map(lambda sl: _inverse_and_solution(full[sl], b[sl]), (slice(0, cut), slice(cut, None))))
+        x = np.concatenate([part[0] for part in parts])
+        rcond = np.concatenate([part[1] for part in parts])
+    else:
+        x, rcond = _inverse_and_solution(full, b)
+    worst = int(np.argmin(rcond))
+    if not rcond[worst] >= SINGULAR_RCOND:
+        raise SolverError(
+            f"{where}: the boundary-element system is singular (block {worst} of {a.shape[0]}: reciprocal "
+            f"condition number {rcond[worst]:.1e} < {SINGULAR_RCOND:.0e}, {a.shape[1]} unknowns); {_HINT}")
+    if rcond[worst] < ILL_CONDITIONED_RCOND:
+        logger.warning(
+            "%s: the boundary-element system is ill-conditioned (block %d of %d: reciprocal condition number %.1e): "
+            "about %d significant digits may be lost; %s", where, worst, a.shape[0], rcond[worst],
+            int(-math.log10(rcond[worst])), _HINT)
+    if not np.all(np.isfinite(x)):
+        raise SolverError(f"{where}: the solution has non-finite values ({_first_bad(x)}): the system is too "
+                          f"badly scaled to solve; {_HINT}")
+    return x
+
+
+def _inverse_and_solution(full: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(x, rcond) for a stack: x = full^-1 b with one step of refinement (as accurate as an LU
+    solve), rcond the exact 1-norm reciprocal condition number of each system (0 if singular)."""
     try:
         inverse = np.linalg.inv(full)
     except np.linalg.LinAlgError:  # an exactly zero pivot somewhere: find which system
@@ -228,23 +259,9 @@ def solve_stacked(matrices: np.ndarray, rhs: np.ndarray, *, label: str = "", shi
                 inverse[c] = np.inf
     with np.errstate(over="ignore", invalid="ignore"):
         rcond = 1.0 / (np.abs(full).sum(axis=1).max(axis=1) * np.abs(inverse).sum(axis=1).max(axis=1))
-    rcond = np.where(np.isfinite(rcond), rcond, 0.0)
-    worst = int(np.argmin(rcond))
-    if not rcond[worst] >= SINGULAR_RCOND:
-        raise SolverError(
-            f"{where}: the boundary-element system is singular (block {worst} of {a.shape[0]}: reciprocal "
-            f"condition number {rcond[worst]:.1e} < {SINGULAR_RCOND:.0e}, {a.shape[1]} unknowns); {_HINT}")
-    if rcond[worst] < ILL_CONDITIONED_RCOND:
-        logger.warning(
-            "%s: the boundary-element system is ill-conditioned (block %d of %d: reciprocal condition number %.1e): "
-            "about %d significant digits may be lost; %s", where, worst, a.shape[0], rcond[worst],
-            int(-math.log10(rcond[worst])), _HINT)
-    x = np.matmul(inverse, b)
-    x += np.matmul(inverse, b - np.matmul(full, x))  # one step of refinement: as accurate as an LU solve
-    if not np.all(np.isfinite(x)):
-        raise SolverError(f"{where}: the solution has non-finite values ({_first_bad(x)}): the system is too "
-                          f"badly scaled to solve; {_HINT}")
-    return x
+        x = np.matmul(inverse, b)
+        x += np.matmul(inverse, b - np.matmul(full, x))
+    return x, np.where(np.isfinite(rcond), rcond, 0.0)
 
 
 def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method: str = "auto",

@@ -10,6 +10,7 @@ with crest at the origin at t = 0, so for unit amplitude A = 1:
 from __future__ import annotations
 
 import numpy as np
+from numba import njit, prange
 
 
 def _depth_profile(k: float, z: np.ndarray, water_depth: float) -> tuple[np.ndarray, np.ndarray]:
@@ -88,12 +89,35 @@ def panel_incident_fields(qpoints: np.ndarray, qweights: np.ndarray, normals: np
     quadrature rule, with the depth profile evaluated once for all headings and
     grad phi_I . n = -(i g / omega) e^{i k (x cos b + y sin b)} [i k Z (n_x cos b + n_y sin b) + Z' n_z].
     """
-    betas = np.asarray(headings, dtype=float).ravel()
+    betas = np.ascontiguousarray(headings, dtype=float).ravel()
     zf, dzf = _depth_profile(k, qpoints[..., 2], water_depth)
-    cb, sb = np.cos(betas), np.sin(betas)
-    phase = np.exp(1j * k * (qpoints[None, :, :, 0] * cb[:, None, None] + qpoints[None, :, :, 1] * sb[:, None, None]))
-    amp = -1j * g / omega / areas
-    wz = np.einsum("bnq,nq->bn", phase, qweights * zf) * amp  # (1/A) int Z e^{i k x.beta} (times amp)
-    wdz = np.einsum("bnq,nq->bn", phase, qweights * dzf) * amp
-    horizontal = normals[None, :, 0] * cb[:, None] + normals[None, :, 1] * sb[:, None]
-    return wz, 1j * k * horizontal * wz + normals[None, :, 2] * wdz
+    return _panel_sums(betas, float(k), -1j * g / omega, np.ascontiguousarray(qpoints, dtype=float),
+                       np.ascontiguousarray(qweights * zf), np.ascontiguousarray(qweights * dzf),
+                       np.ascontiguousarray(normals, dtype=float), np.ascontiguousarray(areas, dtype=float))
+
+
+@njit(cache=True, parallel=True)
+def _panel_sums(betas, k, amp, qpoints, wz, wdz, normals, areas):
+    """(phi_mean, dphi_dn) of :func:`panel_incident_fields`; ``wz``, ``wdz`` are the quadrature
+    weights times Z and Z' at the points, ``amp`` = -i g / omega."""
+    nb = betas.shape[0]
+    n, nq = wz.shape
+    phi = np.empty((nb, n), dtype=np.complex128)
+    dphi = np.empty((nb, n), dtype=np.complex128)
+    for t in prange(nb * n):
+        b = t // n
+        j = t % n
+        cb = np.cos(betas[b])
+        sb = np.sin(betas[b])
+        a = 0.0 + 0.0j
+        d = 0.0 + 0.0j
+        for q in range(nq):
+            arg = k * (qpoints[j, q, 0] * cb + qpoints[j, q, 1] * sb)
+            e = complex(np.cos(arg), np.sin(arg))
+            a += wz[j, q] * e
+            d += wdz[j, q] * e
+        a *= amp / areas[j]
+        d *= amp / areas[j]
+        phi[b, j] = a
+        dphi[b, j] = 1j * k * (normals[j, 0] * cb + normals[j, 1] * sb) * a + normals[j, 2] * d
+    return phi, dphi
