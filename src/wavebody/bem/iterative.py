@@ -142,7 +142,12 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
         if stop.any():  # drop the finished columns
             keep = ~stop
             idx = idx[keep]
-            basis, hess, cs, sn, g = basis[keep], hess[keep], cs[keep], sn[keep], g[keep]
+            # copy only the Krylov vectors made so far: the rest of a fresh np.zeros stays unmapped
+            # (a plain basis[keep] would touch, and so hold, the whole preallocated basis)
+            used = np.zeros((idx.size,) + basis.shape[1:], dtype=basis.dtype)
+            used[:, : it + 2] = basis[keep, : it + 2]
+            basis = used
+            hess, cs, sn, g = hess[keep], cs[keep], sn[keep], g[keep]
     return x, converged, it + 1
 
 
