@@ -536,6 +536,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     weighted = nrm * p.areas[:, None]  # (n, nd): n_i dS
     lid_used = np.zeros(nw, dtype=bool)
     size = float(np.ptp(mesh.vertices, axis=0).max())
+    extent = float(np.hypot(*np.ptp(mesh.vertices[:, :2], axis=0)))  # no two points further apart horizontally
     radius = float(np.sqrt((mesh.vertices[:, 0] ** 2 + mesh.vertices[:, 1] ** 2).max()))
     k_max = float(wavenumber(np.sqrt(k_top * g), water_depth, g)) if k_top > 0 else 0.0
     if not diagnostics:
@@ -593,7 +594,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
                 continue
             big_k = w * w / g
             k = float(wavenumber(w, water_depth, g))
-            ftab = tuple(prepare_finite_depth(w, water_depth, g)) if finite else ftab_deep
+            ftab = tuple(prepare_finite_depth(w, water_depth, g, max_distance=extent)) if finite else ftab_deep
             kq = max(k, big_k)
             # the user's headings, then (for Newman's relation) a uniform set over the full circle
             extra = newman_headings(k, radius) if diagnostics else np.zeros(0)

@@ -571,7 +571,7 @@ def _outer_parts(nu, R, a0, u):
     return e1, e2
 
 
-def _fit_tables(nu, kappa):
+def _fit_tables(nu, kappa, outer=True):
     r"""Chebyshev coefficients (h = 1) of the two smooth functions on the three R patches.
 
     Patch 0: :math:`R \in [0, R_{in}]` (variable :math:`R^2`), patch 1:
@@ -579,6 +579,9 @@ def _fit_tables(nu, kappa):
     :math:`S_2(R, v^2)`; patch 2: :math:`[R_s, R_f]` (variable :math:`\log R`),
     the evanescent sums :math:`E(R, 2 - a_0)` and :math:`E(R, |v|)` of John's
     series (see :func:`_outer_parts`).
+
+    ``outer`` False leaves patch 2 empty (zero coefficients; the kernel then takes John's series
+    from :math:`R_s` on).
 
     Returns ``(c1, c2, len1, len2, nrows)``: ``c1`` shape (3, 3, m_R, m_1) (patch,
     [function, radial derivative, vertical derivative], Chebyshev indices in
@@ -599,10 +602,14 @@ def _fit_tables(nu, kappa):
                            inner=np.concatenate([np.ones(R0.size, bool), np.zeros(R1.size, bool)]))
     s1a, s1b = s1[:, :R0.size], s1[:, R0.size:]
     s2a, s2b = s2[:, :R0.size], s2[:, R0.size:]
-    # patch 2: log R = log R_s + log(R_f / R_s)(s + 1)/2
-    so = _cheb_nodes(N_RO)
-    R2 = SERIES_RADIUS * np.exp(math.log(OUTER_RADIUS / SERIES_RADIUS) * 0.5 * (so + 1.0))
-    e1, e2 = _outer_parts(nu, R2, a0, u)
+    # patch 2: log R = log R_s + log(R_f / R_s)(s + 1)/2 (not needed: left empty)
+    if outer:
+        so = _cheb_nodes(N_RO)
+        R2 = SERIES_RADIUS * np.exp(math.log(OUTER_RADIUS / SERIES_RADIUS) * 0.5 * (so + 1.0))
+        e1, e2 = _outer_parts(nu, R2, a0, u)
+    else:
+        e1 = np.zeros((3, 1, 1))
+        e2 = np.zeros((3, 1, 1))
     fits = [[_truncate(_cheb_coefficients_2d_stack(v), FIT_TOL) for v in group]
             for group in ((s1a, s1b, e1), (s2a, s2b, e2))]
     mr = max(c.shape[1] for g in fits for c in g)
@@ -618,9 +625,9 @@ def _fit_tables(nu, kappa):
         for p, c in enumerate(group):
             out[f][p, :, : c.shape[1], : c.shape[2]] = c
             nrows[f, p] = c.shape[1]
-            for i in range(c.shape[1]):
-                nz = np.nonzero((np.abs(c[:, i, :]) > FIT_TOL).any(axis=0))[0]
-                rowlen[f, p, i] = int(nz[-1]) + 1 if nz.size else 0
+            big = (np.abs(c) > FIT_TOL).any(axis=0)  # (rows, columns)
+            last = c.shape[2] - np.argmax(big[:, ::-1], axis=1)  # one past the last kept column of each row
+            rowlen[f, p, : c.shape[1]] = np.where(big.any(axis=1), last, 0)
     return out[0], out[1], rowlen[0].copy(), rowlen[1].copy(), nrows
 
 
@@ -628,7 +635,8 @@ def _cheb_coefficients_2d_stack(vals):
     return _cheb_coefficients_2d(np.asarray(vals))
 
 
-def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81) -> FiniteDepthTable:
+def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81, *,
+                         max_distance: float = math.inf) -> FiniteDepthTable:
     r"""Per-frequency table of the finite-depth wave term.
 
     Parameters
@@ -639,6 +647,11 @@ def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81) -> F
         Depth h (m), finite and > 0.
     g : float
         Gravity (m/s^2).
+    max_distance : float
+        Largest horizontal distance (m) at which the table will be used, if known (a body's
+        horizontal diameter). Below ``SERIES_RADIUS`` h the fit of the band
+        :math:`h \le R < 3h` is not made (a third of the set-up) and John's series, with the
+        roots it needs there, serves every :math:`R \ge h`: the kernel stays valid at any R.
 
     Returns
     -------
@@ -671,16 +684,18 @@ def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81) -> F
             "deep-water Green function")
     kappa = propagating_root(nu)
     k = kappa / h
-    n_series = int(SERIES_CUT / (math.pi * OUTER_RADIUS) + 1.5)
+    outer = not float(max_distance) < SERIES_RADIUS * h  # the band [R_s, R_f) fitted
+    r_f = OUTER_RADIUS if outer else SERIES_RADIUS  # John's series from r_f h on
+    n_series = int(SERIES_CUT / (math.pi * r_f) + 1.5)
     xn, yn = evanescent_roots(nu, n_series)
     bn = 4.0 * xn / (xn - np.sin(yn) * np.cos(yn))
     e2 = math.exp(-2.0 * kappa)
     sech2 = 4.0 * e2 / (1.0 + e2) ** 2
     amp = 2.0 * math.pi * kappa / (kappa * sech2 + math.tanh(kappa))
     meta = np.array([nu, kappa, amp, SERIES_RADIUS, INNER_RADIUS, SERIES_CUT,
-                     1.0 / (1.0 + e2), float(n_series), OUTER_RADIUS, e2,
+                     1.0 / (1.0 + e2), float(n_series), r_f, e2,
                      2.0 / math.log(OUTER_RADIUS / SERIES_RADIUS), float(kappa > 300.0)])
-    c1, c2, len1, len2, nrows = _fit_tables(nu, kappa)
+    c1, c2, len1, len2, nrows = _fit_tables(nu, kappa, outer)
     deep = load_deep_water_table()
     return FiniteDepthTable(K, k, h, meta, np.ascontiguousarray(xn), np.ascontiguousarray(bn),
                             c1, c2, len1, len2, nrows, deep.meta, deep.lut, deep.rings, deep.coef)

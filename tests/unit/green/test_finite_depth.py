@@ -264,6 +264,28 @@ def test_against_john_series(kh):
         assert err.max() < 5e-10
 
 
+@pytest.mark.parametrize("kh", [0.05, 1.0, 8.0])
+def test_short_table_uses_john_series_beyond_the_depth(kh):
+    """A table set up for bodies narrower than h (``max_distance`` < h: no fit of h <= R < 3h)
+    is still right at every R: John's series, with the roots it needs, from R = h on."""
+    full = table_for(kh)
+    short = prepare_finite_depth(math.sqrt(nu_of_kh(kh) * G), 1.0, G, max_distance=0.9)
+    assert short.meta[8] == 1.0 and short.roots.size > full.roots.size  # series from R = h
+    rng = np.random.default_rng(int(kh * 100) + 7)
+    n = 160
+    R = np.exp(rng.uniform(math.log(0.3), math.log(4.0), n))
+    R[:20] = np.linspace(0.98, 1.02, 20)
+    z = rng.uniform(-1, 0, n)
+    t = rng.uniform(-1, 0, n)
+    z[20:40] = 0.0
+    t[40:60] = -1.0
+    got = evaluate(short, R, z, t)
+    ref = np.array([john_all(short.K, R[i], z[i], t[i]) for i in range(n)]).T
+    for j in range(4):
+        assert rel_err(got[j], ref[j]).max() < 5e-10, (kh, j)
+    assert np.abs(evaluate(full, R, z, t) - got).max() < 1e-9
+
+
 def test_large_kh_against_john_series():
     """k h = 200 and 1000 (beyond the required range), via the overflow-safe series."""
     for kh in (200.0, 1000.0):
