@@ -58,7 +58,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from wavebody.green import _bessel_coefficients as _bc
 
@@ -222,3 +222,29 @@ def jy01(x):
             a * (p1 * (s - c) + q1 * (s + c)),
             a * (p0 * (s - c) + q0 * (c + s)),
             a * (q1 * (s - c) - p1 * (s + c)))
+
+
+@njit(parallel=True, **_JIT)
+def _j0j1_fill(x, out0, out1):
+    for i in prange(x.size):
+        out0[i], out1[i] = j0j1(x[i])
+
+
+def j0j1_arrays(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:math:`J_0` and :math:`J_1` of an array (any shape) by :func:`j0j1`, in parallel (the
+    finite-depth set-up evaluates some 20 000 of each per frequency).
+
+    Parameters
+    ----------
+    x : array_like of float
+
+    Returns
+    -------
+    j0, j1 : ndarray of float, the shape of ``x``
+    """
+    xa = np.ascontiguousarray(x, dtype=np.float64)
+    flat = xa.ravel()
+    out0 = np.empty_like(flat)
+    out1 = np.empty_like(flat)
+    _j0j1_fill(flat, out0, out1)
+    return out0.reshape(xa.shape), out1.reshape(xa.shape)

@@ -190,7 +190,7 @@ import scipy.special as sp
 from numba import carray, njit, prange
 
 from wavebody.errors import SolverError
-from wavebody.green.bessel import j0j1, jy01
+from wavebody.green.bessel import j0j1, j0j1_arrays, jy01
 from wavebody.green.chebyshev import chebyshev_values as _cheb_fill, stack_buffer as _stack_buffer
 from wavebody.green.evanescent import evanescent_roots, propagating_root
 from wavebody.green.infinite_depth import load_deep_water_table, wave_term
@@ -466,12 +466,11 @@ def _smooth_parts(nu, kappa, R, a0, u, inner):
 
     def jparts(m):
         x = np.outer(R, m)
-        j0 = sp.j0(x)
-        xs = np.where(x > 1e-6, x, 1.0)
-        j1 = sp.j1(xs)
+        j0, j1 = j0j1_arrays(x)
+        small = x <= 1e-6
         # d/d(R^2) for the inner patch (J1(x)/x, its series near 0), d/dR for the outer
-        jx = np.where(x > 1e-6, j1 / xs, 0.5 - x * x / 16.0)
-        jd = np.where(squared, -0.5 * m[None, :] ** 2 * jx, -m[None, :] * np.where(x > 1e-6, j1, 0.0))
+        jx = np.divide(j1, x, out=np.full_like(x, 0.5), where=~small)
+        jd = np.where(squared, -0.5 * m[None, :] ** 2 * jx, -m[None, :] * j1)
         return j0, jd
 
     j0m, jdm = jparts(mu)

@@ -50,3 +50,13 @@ def test_pairs_match_single_functions():
 def test_origin():
     assert bessel.j0(0.0) == pytest.approx(1.0, abs=2e-15)
     assert bessel.j1(0.0) == 0.0
+
+
+def test_j0j1_arrays_against_scipy():
+    from wavebody.green.bessel import j0j1_arrays
+
+    x = np.concatenate([[0.0, 1e-9, 1e-3], np.random.default_rng(5).uniform(0.0, 80.0, 5000)]).reshape(-1, 1)
+    a, b = j0j1_arrays(x)
+    assert a.shape == x.shape and b.shape == x.shape
+    assert np.abs(a - sp.j0(x)).max() < 1e-14
+    assert np.abs(b - sp.j1(x)).max() < 1e-14
