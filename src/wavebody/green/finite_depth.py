@@ -159,8 +159,8 @@ largest relative difference is 1.2e-4 at :math:`kh = 20`, 7e-6 at 50,
 :math:`kh = 50` therefore costs about 1e-5 relative accuracy; for 1e-8 use
 this kernel up to :math:`kh \approx 500` (supported up to 1000).
 
-Cost (``benchmarks/bench_green.py --quick``): set-up 4-6 ms per frequency; one
-evaluation about 3x the deep-water kernel (540 against 180 ns on one core).
+Cost (``benchmarks/bench_green.py --quick``): set-up 3-8 ms per frequency; one
+evaluation about 3x the deep-water kernel (470-540 against 170-190 ns on one core).
 Implementation notes: the kernel and its small helpers are inlined
 (``inline="always"``: passing the 15 table fields to a non-inlined call cost
 about as much as the deep-water kernel), the Chebyshev bases live on the stack
