@@ -81,27 +81,30 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     if idx.size == 0:
         return x, converged, 0
     k = max(1, min(max_iter, n))
-    basis = np.zeros((idx.size, k + 1, n), dtype=b.dtype)  # basis[c, j]: Krylov vector j of column c
+    # basis[j, c]: Krylov vector j of column c; iteration-major, so that the memory touched is the
+    # vectors made so far (numpy's large arrays may be backed by 2 MB pages: a column-major basis
+    # would map a page per column at every iteration)
+    basis = np.zeros((k + 1, idx.size, n), dtype=b.dtype)
     hess = np.zeros((idx.size, k + 1, k), dtype=b.dtype)  # rotated to upper triangular as it grows
     cs = np.zeros((idx.size, k), dtype=b.dtype)
     sn = np.zeros((idx.size, k), dtype=b.dtype)
     g = np.zeros((idx.size, k + 1), dtype=b.dtype)
-    basis[:, 0] = (b[:, idx] / norms[idx]).T
+    basis[0] = (b[:, idx] / norms[idx]).T
     g[:, 0] = norms[idx]
     it = 0
     for it in range(k):
-        v_it = basis[:, it]
+        v_it = basis[it]
         w = v_it @ a.T
         if shift != 0.0:
             w += shift * v_it
-        v = basis[:, : it + 1]
+        v = basis[: it + 1].transpose(1, 0, 2)  # (columns, vectors, n): strided views, BLAS-able
         hcol = np.zeros((idx.size, it + 1), dtype=b.dtype)
         for _ in range(2):  # classical Gram-Schmidt, twice (batched matrix-vector products)
             h = np.matmul(v, w.conj()[:, :, None])[:, :, 0].conj()
             w -= np.matmul(h[:, None, :], v)[:, 0, :]
             hcol += h
         beta = np.linalg.norm(w, axis=1)
-        basis[:, it + 1] = w / np.where(beta > 0.0, beta, 1.0)[:, None]
+        basis[it + 1] = w / np.where(beta > 0.0, beta, 1.0)[:, None]
         # apply the previous Givens rotations to the new column, then eliminate its subdiagonal
         col = np.concatenate([hcol, beta[:, None].astype(b.dtype)], axis=1)
         for j in range(it):
@@ -127,7 +130,7 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
         stop = reached | (beta == 0.0)
         for c_local in np.flatnonzero(reached):
             y = _upper_solve(hess[c_local, : it + 1, : it + 1], g[c_local, : it + 1])
-            x[:, idx[c_local]] = basis[c_local, : it + 1].T @ y
+            x[:, idx[c_local]] = basis[: it + 1, c_local].T @ y
             converged[idx[c_local]] = True
         if stop.all():
             break
@@ -144,8 +147,8 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
             idx = idx[keep]
             # copy only the Krylov vectors made so far: the rest of a fresh np.zeros stays unmapped
             # (a plain basis[keep] would touch, and so hold, the whole preallocated basis)
-            used = np.zeros((idx.size,) + basis.shape[1:], dtype=basis.dtype)
-            used[:, : it + 2] = basis[keep, : it + 2]
+            used = np.zeros((basis.shape[0], idx.size, n), dtype=basis.dtype)
+            used[: it + 2] = basis[: it + 2, keep]
             basis = used
             hess, cs, sn, g = hess[keep], cs[keep], sn[keep], g[keep]
     return x, converged, it + 1
