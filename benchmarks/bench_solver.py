@@ -12,6 +12,7 @@ Usage::
 
     python benchmarks/bench_solver.py            # full table
     python benchmarks/bench_solver.py --quick    # small CI-sized run
+    python benchmarks/bench_solver.py --bare     # also wavebody without its validity diagnostics
 
 Capytaine is optional (``pip install -e '.[bench]'``); without it its columns read "n/a".
 
@@ -110,11 +111,13 @@ def worker(args) -> dict:
         from wavebody.bem.solver import solve
 
         sym = f"rotation:{order}" if order else "auto" if planes else "none"
-        solve(mesh, omega=omega[:1], rho=RHO, g=G, water_depth=depth, symmetry=sym)  # compile / load numba's cache
+        diag = not args.bare  # bare: the loads only (Capytaine's outputs), no validity diagnostics
+        solve(mesh, omega=omega[:1], rho=RHO, g=G, water_depth=depth, symmetry=sym, diagnostics=diag)  # numba's cache
         times = []
         for _ in range(args.repeat):
             t0 = time.perf_counter()
-            res = solve(mesh, omega=omega, wave_direction=[0.0], rho=RHO, g=G, water_depth=depth, symmetry=sym)
+            res = solve(mesh, omega=omega, wave_direction=[0.0], rho=RHO, g=G, water_depth=depth, symmetry=sym,
+                        diagnostics=diag)
             times.append((time.perf_counter() - t0) / len(omega))
         a33 = res.added_mass[:, 2, 2]
     elif args.solver == "capytaine":
@@ -176,9 +179,9 @@ def worker(args) -> dict:
     return out
 
 
-def run(solver, case, panels, depth, nfreq, repeat, symmetry="none"):
+def run(solver, case, panels, depth, nfreq, repeat, symmetry="none", bare=False):
     cmd = [sys.executable, __file__, "--worker", solver, "--case", case, "--panels", str(panels), "--depth",
-           str(depth), "--nfreq", str(nfreq), "--repeat", str(repeat), "--symmetry", symmetry]
+           str(depth), "--nfreq", str(nfreq), "--repeat", str(repeat), "--symmetry", symmetry] + (["--bare"] if bare else [])
     proc = subprocess.run(cmd, capture_output=True, text=True)
     for line in proc.stdout.splitlines():
         if line.startswith("JSON"):
@@ -200,6 +203,10 @@ def main(argv=None):
     p.add_argument("--sizes", default="500,2000", help="comma-separated panel counts")
     p.add_argument("--depths", default="inf,2", help="comma-separated water depths (m; a = 1 m), inf for deep")
     p.add_argument("--symmetry", default="none", choices=["none", "planes", "rotation"], help=argparse.SUPPRESS)
+    p.add_argument("--bare", action="store_true",
+                   help="also time wavebody without its validity diagnostics (diagnostics=False: the loads only, "
+                        "Capytaine's outputs; no Kochin functions, no extra headings for Newman's relation): "
+                        "columns 'bare s' and 'bare ratio'")
     p.add_argument("--symmetries", default="none,planes",
                    help="rows without symmetry ('none'), with the body's symmetry planes ('planes') and with its "
                         "rotational symmetry about the z axis ('rotation': hemisphere and cylinder, the latter "
@@ -224,7 +231,7 @@ def main(argv=None):
     header = (f"{'case':<11}{'depth':>6}{'panels':>7}{'symmetry':>9} | {'wavebody s/freq':>15}{'MB':>7}{'MB+':>6} | "
               f"{'capytaine s/freq':>16}"
               f"{'MB':>7}{'MB+':>6} | {'ratio':>6} | {'2cN2 MB':>7} | {'LU floor s':>10}{'wb/LU':>6} | "
-              f"{'a33 err wb':>10}{'a33 err cpt':>12}")
+              f"{'a33 err wb':>10}{'a33 err cpt':>12}" + (f" | {'bare s':>7}{'bare ratio':>11}" if args.bare else ""))
     print(header)
     print("-" * len(header))
     times = {}
@@ -234,15 +241,18 @@ def main(argv=None):
             continue
         cp = run("capytaine", case, n, depth, nfreq, repeat, symmetry) if have_cpt else {"error": "n/a"}
         lu = run("lu", case, n, depth, nfreq, repeat)
+        bare = run("wavebody", case, n, depth, nfreq, repeat, symmetry, bare=True) if args.bare else {}
         f = lambda d, k, fmt: (format(d[k], fmt) if k in d else "n/a")  # noqa: E731
         ratio = f"{wb['time'] / cp['time']:.2f}" if "time" in wb and "time" in cp else "n/a"
         over = f"{wb['time'] / lu['time']:.1f}" if "time" in wb and "time" in lu else "n/a"
+        bare_ratio = f"{bare['time'] / cp['time']:.2f}" if "time" in bare and "time" in cp else "n/a"
         budget = 32.0 * wb.get("panels", n) ** 2 / 2**20  # two complex N x N matrices
         print(f"{case:<11}{depth:>6}{wb.get('panels', n):>7}{wb.get('planes', symmetry):>9} | {f(wb, 'time', '.3f'):>15}"
               f"{f(wb, 'peak_mb', '.0f'):>7}{f(wb, 'solver_mb', '.0f'):>6} | "
               f"{f(cp, 'time', '.3f'):>16}{f(cp, 'peak_mb', '.0f'):>7}{f(cp, 'solver_mb', '.0f'):>6} | {ratio:>6} | "
               f"{budget:>7.0f} | {f(lu, 'time', '.3f'):>10}"
-              f"{over:>6} | {f(wb, 'a33_err', '.2%'):>10}{f(cp, 'a33_err', '.2%'):>12}")
+              f"{over:>6} | {f(wb, 'a33_err', '.2%'):>10}{f(cp, 'a33_err', '.2%'):>12}"
+              + (f" | {f(bare, 'time', '.3f'):>7}{bare_ratio:>11}" if args.bare else ""))
         times[(case, n, symmetry, depth)] = wb.get("time")
         if "error" in wb:
             print("  wavebody failed:", wb["error"])

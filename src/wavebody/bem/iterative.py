@@ -40,7 +40,8 @@ __all__ = ["gmres"]
 
 
 def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-10,
-          max_iter: int = 100, shift: float = 0.0, predict: bool = False) -> tuple[np.ndarray, np.ndarray, int]:
+          max_iter: int = 100, shift: float = 0.0, predict: bool = False,
+          budget: float | None = None) -> tuple[np.ndarray, np.ndarray, int]:
     """Solve ``(matrix + shift I) @ x = rhs`` column by column with unrestarted GMRES, all columns
     together.
 
@@ -57,9 +58,14 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     shift : float
         Added to the diagonal (the 1/2 of the second-kind equation) without forming the sum.
     predict : bool
-        Stop early (from the 8th iteration on) when the geometric rate of a column's residual so
-        far predicts that it will not reach its tolerance within twice ``max_iter``: the caller's
-        direct solve then wastes little.
+        Stop early (from the 8th iteration on) when the geometric rate of the residuals so far
+        predicts that the columns still running will not reach their tolerances within the
+        budget: the caller's direct solve then wastes little.
+    budget : float, optional
+        The work allowed, in column products (one column times the matrix: 8 N^2 flops); the
+        columns that have converged no longer count. By default ``max_iter`` times the number of
+        columns. With ``predict``, GMRES gives up when the work done plus half the predicted
+        remainder (GMRES usually speeds up as it goes) exceeds it.
 
     Returns
     -------
@@ -91,8 +97,11 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     g = np.zeros((idx.size, k + 1), dtype=b.dtype)
     basis[0] = (b[:, idx] / norms[idx]).T
     g[:, 0] = norms[idx]
+    allowed = float(k * idx.size if budget is None else budget)
+    spent = 0.0  # column products so far
     it = 0
     for it in range(k):
+        spent += idx.size
         v_it = basis[it]
         w = v_it @ a.T
         if shift != 0.0:
@@ -135,12 +144,13 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
         if stop.all():
             break
         if predict and it >= 7:
-            # GMRES usually speeds up as it goes (superlinear convergence): give up only when the
-            # rate so far needs more than twice the budget
+            # iterations each running column needs at its geometric rate so far; GMRES usually
+            # speeds up as it goes (superlinear convergence): half the predicted remainder counts
             rate = resid[~stop] ** (1.0 / (it + 1))
             with np.errstate(divide="ignore", invalid="ignore"):
                 needed = np.where(rate < 1.0, np.log(tols[idx][~stop]) / np.log(rate), np.inf)
-            if np.max(needed) > 2 * k:
+            remainder = float(np.sum(np.maximum(needed - (it + 1), 0.0)))
+            if np.max(needed) > 2 * k or spent + 0.5 * remainder > allowed:
                 break
         if stop.any():  # drop the finished columns
             keep = ~stop

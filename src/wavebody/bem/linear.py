@@ -55,6 +55,17 @@ def blas_threads(n: int):
     return _controller().limit(limits=max(1, int(n)), user_api="blas")
 
 
+@functools.lru_cache(maxsize=8)
+def thread_pool(workers: int, purpose: str):
+    """A persistent pool of ``workers`` threads for the small systems of a symmetric solve
+    (numpy's LAPACK and matrix products release the GIL); kept for the process, since starting
+    threads costs about a millisecond per frequency. One pool per ``purpose``, so that a task of
+    one pool may wait on another pool's tasks without a deadlock."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    return ThreadPoolExecutor(max_workers=int(workers), thread_name_prefix=f"wavebody-{purpose}")
+
+
 def solver_threads() -> int:
     """The threads the solver's kernels use (numba's setting: cores / processes in a sweep)."""
     import numba
@@ -67,8 +78,9 @@ ITERATIVE_MIN_UNKNOWNS = 1500
 DEFAULT_RTOL = 1e-9
 #: GMRES iterations before a column is handed to the LU (the systems converge in 10 to 25).
 MAX_ITERATIONS = 80
-#: "auto": GMRES runs at most GMRES_BUDGET x N / m iterations (m right-hand sides; about the
-#: flops of the LU), and not at all when that is below MIN_ITERATIONS.
+#: "auto": GMRES does at most GMRES_BUDGET x N column products (about the flops of the LU; the
+#: columns that have converged no longer count), and does not start when that allows fewer than
+#: MIN_ITERATIONS iterations of all m right-hand sides.
 GMRES_BUDGET = 0.3
 MIN_ITERATIONS = 8
 METHODS = ("auto", "lu", "gmres")
@@ -220,11 +232,9 @@ def solve_stacked(matrices: np.ndarray, rhs: np.ndarray, *, label: str = "", shi
     # halves of the stack on two threads (numpy's LAPACK and matrix products release the GIL)
     workers = min(solver_threads(), 2) if a.shape[0] >= 8 else 1
     if workers > 1:
-        from concurrent.futures import ThreadPoolExecutor
-
         cut = a.shape[0] // 2
-        with ThreadPoolExecutor(max_workers=2) as pool:
-            parts = list(pool.map(lambda sl: _inverse_and_solution(full[sl], b[sl]), (slice(0, cut), slice(cut, None))))
+        parts = list(thread_pool(2, "stacked").map(lambda sl: _inverse_and_solution(full[sl], b[sl]),
+                                        (slice(0, cut), slice(cut, None))))
         x = np.concatenate([part[0] for part in parts])
         rcond = np.concatenate([part[1] for part in parts])
     else:
@@ -320,13 +330,14 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
     where = label or "linear solve"
     _check_finite(a, b, where)
     cols = b.reshape(n, -1)
-    # GMRES costs about 8 N^2 m flops per iteration, the LU 8/3 N^3: past N / (3 m) iterations the
-    # LU is cheaper, so GMRES stops as soon as its convergence rate predicts more than that
-    budget = min(MAX_ITERATIONS, int(GMRES_BUDGET * n / cols.shape[1]))
-    if method == "auto" and (budget < MIN_ITERATIONS or (memory is not None and memory.get(n) == "lu")):
+    # one GMRES iteration costs about 8 N^2 flops per running column, the LU 8/3 N^3: past about
+    # N / 3 column products the LU is cheaper, so GMRES stops as soon as its convergence rate
+    # predicts more than that
+    budget = GMRES_BUDGET * n
+    if method == "auto" and (budget < MIN_ITERATIONS * cols.shape[1] or (memory is not None and memory.get(n) == "lu")):
         return lu(b)
-    x, ok, iterations = gmres(a, cols, tol=rtol, max_iter=max(budget, MIN_ITERATIONS) if method == "auto"
-                              else MAX_ITERATIONS, shift=shift, predict=method == "auto")
+    x, ok, iterations = gmres(a, cols, tol=rtol, max_iter=MAX_ITERATIONS, shift=shift, predict=method == "auto",
+                              budget=budget if method == "auto" else None)
     logger.debug("%s: GMRES, %d unknowns, %d right-hand sides, %d iterations", where, n, cols.shape[1], iterations)
     if not ok.all() or not np.all(np.isfinite(x)):
         bad = np.flatnonzero(~ok | ~np.all(np.isfinite(x), axis=0))

@@ -24,7 +24,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from wavebody.bem.linear import (DEFAULT_RTOL, METHODS as LINEAR_SOLVERS, STACKED_MAX, blas_threads, solve_stacked,
-                                 solve_system, solver_threads)
+                                 solve_system, solver_threads, thread_pool)
 from wavebody.bem.panels import PanelArrays, generalized_normals, DOF_INDEX
 from wavebody.bem.rankine_matrices import rankine_influence
 from wavebody.bem.results import DOF_NAMES, RawResults
@@ -40,19 +40,27 @@ log = logging.getLogger(__name__)
 
 FORMULATIONS = ("direct", "source")
 # The lid is used for K >= LID_SAFETY x the lower bound of the irregular wavenumbers (below it the
-# plain equation is exact and slightly more accurate on coarse meshes).
+# plain equation is exact and slightly more accurate on coarse meshes) ...
 LID_SAFETY = 0.9
-# Above that bound, a frequency is solved again with the lid when Haskind's relation and the
-# direct excitation differ by more than this (otherwise the plain equation is kept: the lid's
-# discrete interior identity costs a few tenths of a per cent near the waterline).
+# ... always within this relative distance of an estimated irregular wavenumber ...
+LID_BAND = 0.08
+# ... and, within HASKIND_BAND of one (anywhere above the bound if there is no estimate), when
+# Haskind's relation and the direct excitation differ by more than HASKIND_LID_RTOL (the
+# irregular frequency's influence reaches further than LID_BAND: on the 1936-panel hemisphere,
+# 0.7 % in heave at 10 % below the first). Elsewhere the plain equation is kept: the lid's discrete
+# interior identity costs a few tenths of a per cent near the waterline, and a Haskind residual far
+# from the irregular frequencies is the mesh's, which the lid does not remove (the box barge of the
+# benchmark, 2052 panels: roll 0.8-4 % at ka = 1.6-2, 17-33 % below the first, with or without the
+# lid). HASKIND_BAND is a wide safety margin on the estimate (within 1-2 %); the estimate reaches
+# 1.2 x the largest K of the sweep, so that the band is covered.
 HASKIND_LID_RTOL = 5e-3
+HASKIND_BAND = 0.15
 # Systems below this many unknowns (the blocks of a symmetric solve) are solved with one BLAS
 # thread each, several at a time.
 SMALL_SYSTEM = 600
-# GMRES tolerance of the extra headings of Newman's relation (a diagnostic checked to 0.5 %)
-DIAGNOSTIC_RTOL = 1e-7
-# ... and always within this relative distance of an estimated irregular wavenumber.
-LID_BAND = 0.08
+# GMRES tolerance of the extra headings of Newman's relation (a diagnostic checked to 2 %: an
+# error of about this size in their excitation is far below it)
+DIAGNOSTIC_RTOL = 1e-5
 
 
 def newman_headings(k: float, radius: float) -> np.ndarray:
@@ -235,14 +243,11 @@ def _small_systems(solver, parts) -> list:
     """``solver(*matrices, rhs)`` for every part: each with one BLAS thread, the parts shared out
     over the numba threads. (Multi-threaded BLAS on a system of a few hundred unknowns spends
     milliseconds synchronising its threads: on a 256-sector hemisphere, 40 times the work.)"""
-    from concurrent.futures import ThreadPoolExecutor
-
     workers = max(1, min(solver_threads(), len(parts)))
     with blas_threads(1):
         if workers == 1:
             return [solver(*m, v) for m, v in parts]
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            return list(pool.map(lambda part: solver(*part[0], part[1]), parts))
+        return list(thread_pool(workers, "systems").map(lambda part: solver(*part[0], part[1]), parts))
 
 
 def _symmetric_lid(mesh: Mesh, work: Mesh, lid: Mesh | None, sym: Planes | Rotation | None):
@@ -402,7 +407,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         Also compute what the validity checks need (the default): the Kochin functions and the
         far-field damping, the excitation over a uniform set of headings for Newman's relation
         (extra right-hand sides of the same factorisation) and the estimated irregular
-        frequencies, which also decide where the lid is used.
+        frequencies (these also without diagnostics when the lid may be needed: they decide
+        where it is used).
     check : bool
         Run the pre-flight checks (:mod:`wavebody.checks.preflight`: panel size against the
         wavelength, depth, memory and time) and issue one grouped warning (the default).
@@ -419,7 +425,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     linear_solver : {"auto", "lu", "gmres"}
         How each system is solved: ``"lu"`` factors it (LAPACK), ``"gmres"`` iterates on all
         right-hand sides at once (:mod:`wavebody.bem.iterative`: residual below 1e-9 for the
-        loads, 1e-7 for the extra headings of Newman's relation; any column not converged in 80
+        loads, 1e-5 for the extra headings of Newman's relation; any column not converged in 80
         iterations is solved by the LU), ``"auto"`` takes GMRES from
         :data:`wavebody.bem.linear.ITERATIVE_MIN_UNKNOWNS` unknowns per system up.
     on_frequency : callable, optional
@@ -491,7 +497,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     p = PanelArrays.from_mesh(mesh)
     nrm = generalized_normals(p, rotation_center, dofs)
     want_d = formulation == "direct"
-    estimate = diagnostics and k_top >= k_lid  # the irregular-frequency estimate is wanted
+    # the irregular-frequency estimate: a diagnostic, and where the lid is used it decides where
+    estimate = (diagnostics or use_lid) and k_top >= k_lid
     irregular = np.zeros(0)
 
     def estimate_irregular(hull_sources: np.ndarray | None) -> None:
@@ -624,8 +631,10 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
                                    stacked=lambda s, x, v: _potentials_stacked(formulation, s, x, v, label))
             loads = _loads(phi, nd, w, rho, weighted, phi_inc_mean, dphi_dn * p.areas[None, :])
             mu = None
-            near = bool(np.any(np.abs(big_k - irregular) <= LID_BAND * irregular))
-            if lid_possible and (near or _haskind_flag(loads, dofs, size)):
+            distance = np.abs(big_k - irregular) / irregular
+            near = bool(np.any(distance <= LID_BAND))
+            suspect = not estimate or bool(np.any(distance <= HASKIND_BAND))
+            if lid_possible and (near or (suspect and _haskind_flag(loads, dofs, size))):
                 # near an irregular frequency: solve again with the lid (extended integral equation)
                 lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in blocks.items()}
                 if sym is None and formulation == "direct":

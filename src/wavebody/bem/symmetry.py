@@ -66,7 +66,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.fft
 
+from wavebody.bem.linear import solver_threads
 from wavebody.errors import SolverError
 from wavebody.mesh.mesh import Mesh
 
@@ -326,17 +328,23 @@ def rotation_characters(n: int) -> np.ndarray:
     return np.exp(2j * np.pi * np.outer(m, m) / n)
 
 
+def _fft(a: np.ndarray, inverse: bool = False) -> np.ndarray:
+    """FFT (or inverse FFT) along the first axis, the transforms shared out over the solver's threads."""
+    transform = scipy.fft.ifft if inverse else scipy.fft.fft
+    return transform(a, axis=0, workers=solver_threads())
+
+
 def rotation_combine(blocks: np.ndarray) -> np.ndarray:
     """The per-character matrices A_m = sum_p conj(chi_m(h^p)) A_p from the blocks
     ``blocks[p]`` = A(h^p x_i, H_j) stacked along the first axis (n, ...): an FFT along it."""
-    return np.fft.fft(blocks, axis=0)
+    return _fft(blocks)
 
 
 def rotation_split(values: np.ndarray, n: int) -> np.ndarray:
     """The parts v_m (n, n_sector, ...) of full-mesh panel data ``values`` (N, ...) in block
     order (complex even for real data)."""
     blocks = np.asarray(values).reshape((n, values.shape[0] // n) + values.shape[1:])
-    return np.fft.fft(blocks, axis=0) / n
+    return _fft(blocks) / n
 
 
 def rotation_join(parts: Sequence[np.ndarray] | np.ndarray, n: int) -> np.ndarray:
@@ -344,7 +352,7 @@ def rotation_join(parts: Sequence[np.ndarray] | np.ndarray, n: int) -> np.ndarra
     stacked = np.asarray(parts)
     if stacked.shape[0] != n:
         raise ValueError(f"expected {n} parts, got {stacked.shape[0]}")
-    blocks = n * np.fft.ifft(stacked, axis=0)
+    blocks = n * _fft(stacked, inverse=True)
     return blocks.reshape((-1,) + blocks.shape[2:])
 
 

@@ -232,6 +232,29 @@ def _store(s_out, acc, vn, store_s, tid, i, j, value):
             acc[tid, i, c] += value * vn[j, c]
 
 
+@njit(cache=True, inline="always")
+def _pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
+          x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn, store_s, tid):
+    """Entries (ri, j) and (rj, i), the field points of rows ``ri`` and ``rj`` being images of the
+    centroids i and j under inverse horizontal isometries (see :func:`_centroid_pair`): one kernel
+    evaluation for both when both take the centroid rule, else each by its own rule."""
+    rmax = max(radii[i], radii[j])
+    d_img = np.sqrt((fpoints[ri, 0] - centers[j, 0]) ** 2 + (fpoints[ri, 1] - centers[j, 1]) ** 2
+                    + (fpoints[ri, 2] + centers[j, 2]) ** 2)
+    if d_img >= 8.0 * rmax and k * rmax <= 0.5:
+        s_ij, x_ij, s_ji, x_ji = _centroid_pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, want_d,
+                                                finite, tab, ftab)
+    else:
+        s_ij, x_ij = _entry(ri, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                            want_d, finite, tab, ftab)
+        s_ji, x_ji = _entry(rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                            want_d, finite, tab, ftab)
+    _store(s_out, acc, vn, store_s, tid, ri, j, -(s_rankine[ri, j] + s_ij) / FOUR_PI)
+    x_out[ri, j] = -(x_rankine[ri, j] + x_ij) / FOUR_PI
+    _store(s_out, acc, vn, store_s, tid, rj, i, -(s_rankine[rj, i] + s_ji) / FOUR_PI)
+    x_out[rj, i] = -(x_rankine[rj, i] + x_ji) / FOUR_PI
+
+
 @njit(cache=True, parallel=True)
 def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
                     x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc, rotation_order):
@@ -259,24 +282,10 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                 _store(s_out, acc, vn, store_s, tid, ri, i, -(s_rankine[ri, i] + ws) / FOUR_PI)
                 x_out[ri, i] = -(x_rankine[ri, i] + wx) / FOUR_PI
                 j_start = i + 1
-            ri_rad = radii[i]
             for j in range(j_start, n):
-                rj = (q - 1) * n + j
-                rmax = max(ri_rad, radii[j])
-                d_img = np.sqrt((fpoints[ri, 0] - centers[j, 0]) ** 2 + (fpoints[ri, 1] - centers[j, 1]) ** 2
-                                + (fpoints[ri, 2] + centers[j, 2]) ** 2)
-                if d_img >= 8.0 * rmax and k * rmax <= 0.5:
-                    s_ij, x_ij, s_ji, x_ji = _centroid_pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals,
-                                                            areas, want_d, finite, tab, ftab)
-                else:
-                    s_ij, x_ij = _entry(ri, j, k, fpoints, fnormals, centers, normals, areas, radii, corners,
-                                        qpoints, qweights, want_d, finite, tab, ftab)
-                    s_ji, x_ji = _entry(rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
-                                        qpoints, qweights, want_d, finite, tab, ftab)
-                _store(s_out, acc, vn, store_s, tid, ri, j, -(s_rankine[ri, j] + s_ij) / FOUR_PI)
-                x_out[ri, j] = -(x_rankine[ri, j] + x_ij) / FOUR_PI
-                _store(s_out, acc, vn, store_s, tid, rj, i, -(s_rankine[rj, i] + s_ji) / FOUR_PI)
-                x_out[rj, i] = -(x_rankine[rj, i] + x_ji) / FOUR_PI
+                _pair(ri, j, (q - 1) * n + j, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
+                      qpoints, qweights, s_rankine, x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn,
+                      store_s, tid)
         return s_out, x_out
     if pair_symmetric and m == n:
         # tiles (I, J), I <= J, of TILE x TILE entries: entry (i, j) and its transpose (j, i) are
@@ -303,23 +312,10 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                     _store(s_out, acc, vn, store_s, tid, i, i, -(s_rankine[i, i] + ws) / FOUR_PI)
                     x_out[i, i] = -(x_rankine[i, i] + wx) / FOUR_PI
                     j_start = i + 1
-                ri = radii[i]
                 for j in range(j_start, j_end):
-                    rmax = max(ri, radii[j])
-                    d_img = np.sqrt((fpoints[i, 0] - centers[j, 0]) ** 2 + (fpoints[i, 1] - centers[j, 1]) ** 2
-                                    + (fpoints[i, 2] + centers[j, 2]) ** 2)
-                    if d_img >= 8.0 * rmax and k * rmax <= 0.5:
-                        s_ij, x_ij, s_ji, x_ji = _centroid_pair(i, j, j, i, k, fpoints, fnormals, centers, normals,
-                                                                areas, want_d, finite, tab, ftab)
-                    else:
-                        s_ij, x_ij = _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners,
-                                            qpoints, qweights, want_d, finite, tab, ftab)
-                        s_ji, x_ji = _entry(j, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
-                                            qpoints, qweights, want_d, finite, tab, ftab)
-                    _store(s_out, acc, vn, store_s, tid, i, j, -(s_rankine[i, j] + s_ij) / FOUR_PI)
-                    x_out[i, j] = -(x_rankine[i, j] + x_ij) / FOUR_PI
-                    _store(s_out, acc, vn, store_s, tid, j, i, -(s_rankine[j, i] + s_ji) / FOUR_PI)
-                    x_out[j, i] = -(x_rankine[j, i] + x_ji) / FOUR_PI
+                    _pair(i, j, j, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
+                          qweights, s_rankine, x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn, store_s,
+                          tid)
         return s_out, x_out
     for i in prange(m):
         tid = numba.get_thread_id()

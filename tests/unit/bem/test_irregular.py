@@ -52,3 +52,22 @@ def test_column_on_the_sea_bed_uses_the_bed_image():
 def test_submerged_body_has_none():
     hull = sphere(0.5, center=(0.0, 0.0, -1.0), panels=200)
     assert irregular_wavenumbers(hull).size == 0
+
+
+@pytest.mark.parametrize("diagnostics", [True, False])
+def test_haskind_calls_for_the_lid_only_near_an_estimate(monkeypatch, diagnostics):
+    """A box 4 x 1.5 x 0.75 m (first irregular K = 2.40 1/m: kappa coth(kappa T), kappa = pi
+    sqrt(1/16 + 1/2.25)): with Haskind's check failing at every frequency, the lid is used at
+    K = 2.2 (8 % below, inside the 15 % safety band) and not at 1.8 (25 % below: a residual there
+    is the mesh's), with or without the diagnostics (the estimate is made whenever the lid may be
+    needed)."""
+    from wavebody.bem import solver
+    from wavebody.mesh.shapes import box
+
+    monkeypatch.setattr(solver, "_haskind_flag", lambda *args, **kwargs: True)
+    hull = box(size=(4.0, 1.5, 1.0), center=(0.0, 0.0, -0.25), panels=300)
+    res = solver.solve(hull, omega=np.sqrt(np.array([1.8, 2.2]) * 9.81), check=False, diagnostics=diagnostics)
+    assert res.settings["lid_from_wavenumber"] < 1.8
+    first = res.irregular_wavenumbers[0]
+    assert 2.3 < first < 2.6 and abs(2.2 / first - 1) < 0.15 < abs(1.8 / first - 1)
+    assert res.lid_used.tolist() == [False, True]

@@ -138,7 +138,8 @@ def test_solver_with_gmres_equals_the_lu_solve(depth):
                  "haskind_excitation_force", "far_field_damping"):
         a, b = getattr(lu, name), getattr(it, name)
         assert np.abs(a - b).max() <= 1e-7 * np.abs(a).max(), name
-    assert np.abs(lu.newman_damping - it.newman_damping).max() <= 1e-5 * np.abs(lu.newman_damping).max()
+    # the extra headings of Newman's relation are solved to a residual of 1e-5 (DIAGNOSTIC_RTOL)
+    assert np.abs(lu.newman_damping - it.newman_damping).max() <= 1e-4 * np.abs(lu.newman_damping).max()
     with pytest.raises(SolverError, match="linear_solver must be one of"):
         solve(mesh, linear_solver="qr", **common)
 
@@ -158,3 +159,34 @@ def test_a_size_on_which_gmres_gave_up_goes_to_the_lu_next_time(monkeypatch):
         x = solve_system(a, b, memory=memory)
         assert np.abs(x - ref).max() < 1e-9 * np.abs(ref).max()
     assert calls == [1] and memory == {200: "lu"}
+
+
+def test_the_budget_counts_only_the_columns_still_running(monkeypatch):
+    """Ten columns converge at once and one needs about 30 iterations: 40 column products, far
+    below the LU's 0.3 N = 180, so GMRES finishes it (a budget of iterations for all 11 columns,
+    180 / 11 = 16, would hand it to the LU)."""
+    n = 600
+    rng = np.random.default_rng(4)
+    d = np.concatenate([np.ones(10), np.linspace(0.1, 1.0, n - 10)]) + 0j
+    a = np.diag(d)
+    b = np.zeros((n, 11), dtype=complex)
+    b[np.arange(10), np.arange(10)] = 1.0  # eigenvectors: one iteration each
+    b[10:, 10] = rng.standard_normal(n - 10)  # the whole spectrum [0.1, 1]: about 30 iterations
+    monkeypatch.setattr(linear, "ITERATIVE_MIN_UNKNOWNS", 100)
+
+    def no_lu(*args, **kwargs):
+        raise AssertionError("handed to the LU")
+
+    monkeypatch.setattr(linear, "factor_and_solve", no_lu)
+    iterations = []
+    real_gmres = gmres
+
+    def spy(*args, **kwargs):
+        out = real_gmres(*args, **kwargs)
+        iterations.append(out[2])
+        return out
+
+    monkeypatch.setattr("wavebody.bem.iterative.gmres", spy)
+    x = solve_system(a, b)
+    assert 20 <= iterations[0] <= 50
+    assert np.abs(a @ x - b).max() < 1e-8 * np.abs(b).max()
