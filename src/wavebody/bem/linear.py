@@ -233,8 +233,8 @@ def solve_stacked(matrices: np.ndarray, rhs: np.ndarray, *, label: str = "", shi
     workers = min(solver_threads(), 2) if a.shape[0] >= 8 else 1
     if workers > 1:
         cut = a.shape[0] // 2
-        parts = list(thread_pool(2, "stacked").map(lambda sl: _inverse_and_solution(full[sl], b[sl]),
-                                        (slice(0, cut), slice(cut, None))))
+        halves = (slice(0, cut), slice(cut, None))
+        parts = list(thread_pool(2, "stacked").map(lambda sl: _inverse_and_solution(full[sl], b[sl]), halves))
         x = np.concatenate([part[0] for part in parts])
         rcond = np.concatenate([part[1] for part in parts])
     else:

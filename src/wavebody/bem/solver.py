@@ -519,17 +519,23 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         if estimate and not reuse:
             estimate_irregular(None)
     lid_panels = None
+    blocks: dict = {}  # the lid's influence blocks, made when a frequency first needs them
+
+    def lid_blocks() -> dict:
+        if not blocks:
+            if sym is not None:
+                lid_reduced = PanelArrays.from_mesh(sym.reduced(lid))
+                blocks.update(SL=_SymmetricBlock(reduced, lid_reduced, sym, want_d, water_depth),
+                              LS=_SymmetricBlock(lid_reduced, reduced, sym, want_d, water_depth),
+                              LL=_SymmetricBlock(lid_reduced, lid_reduced, sym, want_d, water_depth))
+            else:
+                blocks.update(SL=_Block(p, lid_panels, want_d, water_depth),
+                              LS=_Block(lid_panels, p, want_d, water_depth),
+                              LL=_Block(lid_panels, lid_panels, want_d, water_depth, pair_symmetric=True))
+        return blocks
+
     if use_lid and lid is not None:
         lid_panels = PanelArrays.from_mesh(lid)
-        if sym is not None:
-            lid_reduced = PanelArrays.from_mesh(sym.reduced(lid))
-            blocks = {"SL": _SymmetricBlock(reduced, lid_reduced, sym, want_d, water_depth),
-                      "LS": _SymmetricBlock(lid_reduced, reduced, sym, want_d, water_depth),
-                      "LL": _SymmetricBlock(lid_reduced, lid_reduced, sym, want_d, water_depth)}
-        else:
-            blocks = {"SL": _Block(p, lid_panels, want_d, water_depth),
-                      "LS": _Block(lid_panels, p, want_d, water_depth),
-                      "LL": _Block(lid_panels, lid_panels, want_d, water_depth, pair_symmetric=True)}
     t = load_deep_water_table()
     tab = (t.meta, t.lut, t.rings, t.coef)
     ftab_deep = placeholder_finite_depth_table()
@@ -636,7 +642,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             suspect = not estimate or bool(np.any(distance <= HASKIND_BAND))
             if lid_possible and (near or (suspect and _haskind_flag(loads, dofs, size))):
                 # near an irregular frequency: solve again with the lid (extended integral equation)
-                lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in blocks.items()}
+                lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in lid_blocks().items()}
                 if sym is None and formulation == "direct":
                     hull_x = [x]  # handed over: freed once copied into the extended matrix
                     mats = x = None
