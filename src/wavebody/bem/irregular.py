@@ -173,15 +173,15 @@ def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: flo
     # rows: hull collocation points; columns: hull panels (with normals reversed) or lid panels
     if hull_sources is not None and not np.isfinite(water_depth):
         ss = [(hull_sources, None)]
-    else:
-        ss = blocks(hull.centers, hull_normals, hull)
+    else:  # made here: the LU may overwrite it, the dipole part is not needed
+        ss = [(s, None) for s, _ in blocks(hull.centers, hull_normals, hull)]
     sl = blocks(hull.centers, hull_normals, lid)
     ls = blocks(lid.centers, lid_normals, hull)
     ll = blocks(lid.centers, lid_normals, lid)
     found = []
     for (s_ss, _), (s_sl, d_sl), (s_ls, _), (s_ll, d_ll) in zip(ss, sl, ls, ll):
         # d_sl is the derivative along the lid panels' own normals (+z after the orientation above)
-        lu = scipy.linalg.lu_factor(s_ss, check_finite=False)
+        lu = scipy.linalg.lu_factor(s_ss, check_finite=False, overwrite_a=s_ss is not hull_sources)
         t_d = scipy.linalg.lu_solve(lu, d_sl, check_finite=False)
         t_s = scipy.linalg.lu_solve(lu, s_sl, check_finite=False)
         p = 2.0 * np.pi * np.eye(s_ll.shape[0]) + d_ll - s_ls @ t_d

@@ -512,8 +512,10 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         if estimate:
             estimate_irregular(None)
     else:
-        # in deep water the estimate reuses the hull's 1/r integrals (before the images are added to them)
-        reuse = estimate and not finite
+        # the estimate reuses the hull's 1/r integrals (before the images are added to them), unless
+        # the hull stands on the sea bed (its interior problem then has the bed image too)
+        on_bed = finite and mesh.vertices[:, 2].min() <= -water_depth * (1.0 - 1e-6)
+        reuse = estimate and not on_bed
         hull = _Block(p, p, want_d, water_depth, keep_parts=limits, pair_symmetric=True,
                       on_source=estimate_irregular if reuse else None)
         if estimate and not reuse:
