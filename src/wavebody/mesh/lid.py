@@ -103,6 +103,19 @@ def _clip_convex(cell: np.ndarray, poly: np.ndarray) -> np.ndarray:
     return out
 
 
+def _cells_holding(points: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """(len(xs) - 1, len(ys) - 1) bool: the grid cells [xs[i], xs[i+1]) x [ys[j], ys[j+1]) that
+    hold one of ``points`` (k, 2) (half-open: the even-odd test of :func:`_inside` on the
+    counter-clockwise cell counts a point on its left or bottom edge in and one on its right or
+    top edge out)."""
+    held = np.zeros((len(xs) - 1, len(ys) - 1), dtype=bool)
+    i = np.searchsorted(xs, points[:, 0], side="right") - 1
+    j = np.searchsorted(ys, points[:, 1], side="right") - 1
+    ok = (i >= 0) & (i < held.shape[0]) & (j >= 0) & (j < held.shape[1])
+    held[i[ok], j[ok]] = True
+    return held
+
+
 def _distance_to_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     """Distance (m) from each point (k, 2) to the edges of a closed polygon (n, 2)."""
     a = poly[None, :, :]
@@ -162,13 +175,18 @@ def lid_mesh(hull: Mesh, *, panel_size: float | None = None, margin: float | Non
         node_inside = _inside(np.stack([gx.ravel(), gy.ravel()], axis=1), poly).reshape(gx.shape)
         for hole in holes:
             node_inside &= ~_inside(np.stack([gx.ravel(), gy.ravel()], axis=1), hole).reshape(gx.shape)
+        # cells that hold a vertex of the waterline or of a hole (all cells at once)
+        vertex_in = _cells_holding(poly, xs, ys)
+        hole_vertex_in = np.zeros_like(vertex_in)
+        for hole in holes:
+            hole_vertex_in |= _cells_holding(hole, xs, ys)
         pieces = []
         for i in range(n[0]):
             for j in range(n[1]):
                 cell = np.array([[xs[i], ys[j]], [xs[i + 1], ys[j]], [xs[i + 1], ys[j + 1]], [xs[i], ys[j + 1]]])
                 corners_in = node_inside[i:i + 2, j:j + 2]
-                poly_in_cell = bool(np.any(_inside(poly, cell)))
-                if corners_in.all() and not poly_in_cell and not any(np.any(_inside(h, cell)) for h in holes):
+                poly_in_cell = bool(vertex_in[i, j])
+                if corners_in.all() and not poly_in_cell and not hole_vertex_in[i, j]:
                     pieces.append(cell)  # wholly inside: no clipping
                     continue
                 if not convex:

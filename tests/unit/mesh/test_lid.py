@@ -61,3 +61,21 @@ def test_the_default_margin_keeps_the_lid_clear_of_the_waterline():
 
 def test_a_submerged_body_has_no_lid():
     assert lid_mesh(sphere(0.5, center=(0.0, 0.0, -1.0), panels=200)) is None
+
+
+def test_cells_holding_agrees_with_the_point_in_polygon_test():
+    """The vectorised test of which grid cells hold a waterline vertex equals the even-odd test of
+    each cell, points on the grid lines included (left and bottom edges in, right and top out)."""
+    from wavebody.mesh.lid import _cells_holding, _inside
+
+    rng = np.random.default_rng(5)
+    xs = np.linspace(-1.0, 1.0, 7)
+    ys = np.linspace(-0.5, 0.5, 5)
+    on_lines = np.array([[x, y] for x in xs for y in ys])  # every grid node
+    mixed = np.array([[xs[2], 0.1], [0.13, ys[3]], [xs[-1], 0.0], [0.0, ys[-1]], [-1.2, 0.0]])
+    for pts in (rng.uniform(-1.1, 1.1, (40, 2)), on_lines, mixed):
+        held = _cells_holding(pts, xs, ys)
+        for i in range(len(xs) - 1):
+            for j in range(len(ys) - 1):
+                cell = np.array([[xs[i], ys[j]], [xs[i + 1], ys[j]], [xs[i + 1], ys[j + 1]], [xs[i], ys[j + 1]]])
+                assert held[i, j] == bool(np.any(_inside(pts, cell))), (i, j)
