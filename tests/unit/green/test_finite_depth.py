@@ -240,24 +240,35 @@ def test_against_wehausen_quadrature(kh):
     assert err.max() < 2e-10  # what is actually achieved (margin over ~1e-11 measured)
 
 
+def _random_points(seed: int, r_min: float, n: int = 160):
+    """(R, z, t) of ``n`` random pairs, h = 1: R log-uniform on [r_min, 4] with the first 20 at
+    0.98-1.02 (around the switch at R = h), z and t uniform on [-1, 0]."""
+    rng = np.random.default_rng(seed)
+    R = np.exp(rng.uniform(math.log(r_min), math.log(4.0), n))
+    R[:20] = np.linspace(0.98, 1.02, 20)
+    z = rng.uniform(-1, 0, n)
+    t = rng.uniform(-1, 0, n)
+    return R, z, t
+
+
+def _john_reference(tab, R, z, t) -> np.ndarray:
+    """(4, n): H and its derivatives by John's series at the points."""
+    return np.array([john_all(tab.K, R[i], z[i], t[i]) for i in range(R.size)]).T
+
+
 @pytest.mark.parametrize("kh", KH_SET)
 def test_against_john_series(kh):
     """H and all derivatives, 0.25 <= R/h <= 4 (fit/series overlap and switch at R = h),
     including both points on the free surface, on the bottom, and mixed."""
     tab = table_for(kh)
-    rng = np.random.default_rng(int(kh * 1000) + 2)
-    n = 160
-    R = np.exp(rng.uniform(math.log(0.25), math.log(4.0), n))
-    R[:20] = np.linspace(0.98, 1.02, 20)
-    z = rng.uniform(-1, 0, n)
-    t = rng.uniform(-1, 0, n)
+    R, z, t = _random_points(int(kh * 1000) + 2, 0.25)
     z[20:50] = 0.0
     t[35:65] = 0.0
     z[65:80] = -1.0
     t[75:90] = -1.0
     t[90:100] = -1e-3
     got = evaluate(tab, R, z, t)
-    ref = np.array([john_all(tab.K, R[i], z[i], t[i]) for i in range(n)]).T
+    ref = _john_reference(tab, R, z, t)
     for j in range(4):
         err = rel_err(got[j], ref[j])
         assert err.max() < 1e-8, (kh, j, err.max(), R[err.argmax()])
@@ -271,16 +282,11 @@ def test_short_table_uses_john_series_beyond_the_depth(kh):
     full = table_for(kh)
     short = prepare_finite_depth(math.sqrt(nu_of_kh(kh) * G), 1.0, G, max_distance=0.9)
     assert short.meta[8] == 1.0 and short.roots.size > full.roots.size  # series from R = h
-    rng = np.random.default_rng(int(kh * 100) + 7)
-    n = 160
-    R = np.exp(rng.uniform(math.log(0.3), math.log(4.0), n))
-    R[:20] = np.linspace(0.98, 1.02, 20)
-    z = rng.uniform(-1, 0, n)
-    t = rng.uniform(-1, 0, n)
+    R, z, t = _random_points(int(kh * 100) + 7, 0.3)
     z[20:40] = 0.0
     t[40:60] = -1.0
     got = evaluate(short, R, z, t)
-    ref = np.array([john_all(short.K, R[i], z[i], t[i]) for i in range(n)]).T
+    ref = _john_reference(short, R, z, t)
     for j in range(4):
         assert rel_err(got[j], ref[j]).max() < 5e-10, (kh, j)
     assert np.abs(evaluate(full, R, z, t) - got).max() < 1e-9
