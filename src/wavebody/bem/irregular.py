@@ -47,11 +47,17 @@ import scipy.linalg
 
 from wavebody.mesh.mesh import Mesh
 
-__all__ = ["irregular_wavenumbers", "MAX_LID_PANELS"]
+__all__ = ["irregular_wavenumbers", "stands_on_bed", "MAX_LID_PANELS"]
 
 #: Largest number of lid cells used for the estimate (the waterplane is covered by cells the size
 #: of the waterline edges unless that would take more).
 MAX_LID_PANELS = 500
+
+
+def stands_on_bed(hull: Mesh, water_depth: float) -> bool:
+    """True when ``hull`` reaches the sea bed z = -h (finite depth): its interior region is then
+    closed by the bed, whose image enters the interior problem."""
+    return bool(np.isfinite(water_depth) and hull.vertices[:, 2].min() <= -water_depth * (1.0 - 1e-6))
 
 
 def _waterplane_area(hull: Mesh) -> float:
@@ -150,7 +156,7 @@ def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: flo
     if lid is None or lid.nb_faces == 0:
         return np.zeros(0)
     # the sea-bed image closes the interior region only for a hull standing on the bed
-    if not (np.isfinite(water_depth) and hull.vertices[:, 2].min() <= -water_depth * (1.0 - 1e-6)):
+    if not stands_on_bed(hull, water_depth):
         water_depth = np.inf
     if np.any(lid.normals[:, 2] < 0):  # orient the lid up (outward of the interior region)
         lid = lid.flipped() if np.all(lid.normals[:, 2] < 0) else lid

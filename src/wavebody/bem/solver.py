@@ -443,7 +443,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     RawResults
     """
     from wavebody.bem.wave_matrices import placeholder_finite_depth_table
-    from wavebody.bem.irregular import irregular_wavenumbers
+    from wavebody.bem.irregular import irregular_wavenumbers, stands_on_bed
     from wavebody.green.finite_depth import prepare_finite_depth
     from wavebody.green.infinite_depth import load_deep_water_table
     from wavebody.mesh.lid import lowest_irregular_wavenumber, waterline_loops
@@ -514,8 +514,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     else:
         # the estimate reuses the hull's 1/r integrals (before the images are added to them), unless
         # the hull stands on the sea bed (its interior problem then has the bed image too)
-        on_bed = finite and mesh.vertices[:, 2].min() <= -water_depth * (1.0 - 1e-6)
-        reuse = estimate and not on_bed
+        reuse = estimate and not stands_on_bed(mesh, water_depth)
         hull = _Block(p, p, want_d, water_depth, keep_parts=limits, pair_symmetric=True,
                       on_source=estimate_irregular if reuse else None)
         if estimate and not reuse:
