@@ -233,11 +233,12 @@ def _store(s_out, acc, vn, store_s, tid, i, j, value):
 
 
 @njit(cache=True, inline="always")
-def _pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
-          x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn, store_s, tid):
-    """Entries (ri, j) and (rj, i), the field points of rows ``ri`` and ``rj`` being images of the
-    centroids i and j under inverse horizontal isometries (see :func:`_centroid_pair`): one kernel
-    evaluation for both when both take the centroid rule, else each by its own rule."""
+def _pair_values(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                 s_rankine, x_rankine, want_d, finite, tab, ftab):
+    """Entries (ri, j) and (rj, i) of S and X, the field points of rows ``ri`` and ``rj`` being
+    images of the centroids i and j under inverse horizontal isometries (see
+    :func:`_centroid_pair`): one kernel evaluation for both when both take the centroid rule, else
+    each by its own rule. Returns (S_ri_j, X_ri_j, S_rj_i, X_rj_i)."""
     rmax = max(radii[i], radii[j])
     d_img = np.sqrt((fpoints[ri, 0] - centers[j, 0]) ** 2 + (fpoints[ri, 1] - centers[j, 1]) ** 2
                     + (fpoints[ri, 2] + centers[j, 2]) ** 2)
@@ -249,10 +250,20 @@ def _pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, co
                             want_d, finite, tab, ftab)
         s_ji, x_ji = _entry(rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
                             want_d, finite, tab, ftab)
-    _store(s_out, acc, vn, store_s, tid, ri, j, -(s_rankine[ri, j] + s_ij) / FOUR_PI)
-    x_out[ri, j] = -(x_rankine[ri, j] + x_ij) / FOUR_PI
-    _store(s_out, acc, vn, store_s, tid, rj, i, -(s_rankine[rj, i] + s_ji) / FOUR_PI)
-    x_out[rj, i] = -(x_rankine[rj, i] + x_ji) / FOUR_PI
+    return (-(s_rankine[ri, j] + s_ij) / FOUR_PI, -(x_rankine[ri, j] + x_ij) / FOUR_PI,
+            -(s_rankine[rj, i] + s_ji) / FOUR_PI, -(x_rankine[rj, i] + x_ji) / FOUR_PI)
+
+
+@njit(cache=True, inline="always")
+def _pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
+          x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn, store_s, tid):
+    """:func:`_pair_values`, stored: X in ``x_out``, S in ``s_out`` or added to this thread's S @ vn."""
+    s_ij, x_ij, s_ji, x_ji = _pair_values(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
+                                          qpoints, qweights, s_rankine, x_rankine, want_d, finite, tab, ftab)
+    _store(s_out, acc, vn, store_s, tid, ri, j, s_ij)
+    x_out[ri, j] = x_ij
+    _store(s_out, acc, vn, store_s, tid, rj, i, s_ji)
+    x_out[rj, i] = x_ji
 
 
 @njit(cache=True, parallel=True)
@@ -302,20 +313,46 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
             tid = numba.get_thread_id()
             bi = tiles[t, 0]
             bj = tiles[t, 1]
-            i_end = min(n, (bi + 1) * TILE)
-            j_end = min(n, (bj + 1) * TILE)
-            for i in range(bi * TILE, i_end):
-                j_start = bj * TILE
+            i0 = bi * TILE
+            j0 = bj * TILE
+            i_end = min(n, i0 + TILE)
+            j_end = min(n, j0 + TILE)
+            # S of the tile (rows I, columns J) and of its transpose (rows J, columns I), kept for
+            # the products with vn below when S itself is not stored
+            s_ij = np.zeros((0 if store_s else i_end - i0, j_end - j0), dtype=np.complex128)
+            s_ji = np.zeros((0 if store_s else j_end - j0, i_end - i0), dtype=np.complex128)
+            for i in range(i0, i_end):
+                j_start = j0
                 if bi == bj:
                     ws, wx = _entry(i, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
                                     qpoints, qweights, want_d, finite, tab, ftab)
-                    _store(s_out, acc, vn, store_s, tid, i, i, -(s_rankine[i, i] + ws) / FOUR_PI)
+                    value = -(s_rankine[i, i] + ws) / FOUR_PI
+                    if store_s:
+                        s_out[i, i] = value
+                    else:
+                        s_ij[i - i0, i - j0] = value
                     x_out[i, i] = -(x_rankine[i, i] + wx) / FOUR_PI
                     j_start = i + 1
                 for j in range(j_start, j_end):
-                    _pair(i, j, j, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
-                          qweights, s_rankine, x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn, store_s,
-                          tid)
+                    v_ij, x_ij, v_ji, x_ji = _pair_values(i, j, j, i, k, fpoints, fnormals, centers, normals, areas,
+                                                          radii, corners, qpoints, qweights, s_rankine, x_rankine,
+                                                          want_d, finite, tab, ftab)
+                    x_out[i, j] = x_ij
+                    x_out[j, i] = x_ji
+                    if store_s:
+                        s_out[i, j] = v_ij
+                        s_out[j, i] = v_ji
+                    elif bi == bj:  # the transpose lies in the same (diagonal) tile
+                        s_ij[i - i0, j - j0] = v_ij
+                        s_ij[j - i0, i - j0] = v_ji
+                    else:
+                        s_ij[i - i0, j - j0] = v_ij
+                        s_ji[j - j0, i - i0] = v_ji
+            if not store_s:
+                # this tile's part of S @ vn by BLAS (a diagonal tile holds both triangles)
+                acc[tid, i0:i_end] += np.dot(s_ij, vn[j0:j_end])
+                if bi != bj:
+                    acc[tid, j0:j_end] += np.dot(s_ji, vn[i0:i_end])
         return s_out, x_out
     for i in prange(m):
         tid = numba.get_thread_id()

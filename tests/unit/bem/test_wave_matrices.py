@@ -44,6 +44,23 @@ def test_pair_symmetric_assembly_equals_the_plain_one(depth, want_d, mirror):
 
 
 @pytest.mark.parametrize("depth", [np.inf, 3.0])
+@pytest.mark.parametrize("pair_symmetric", [False, True])
+def test_the_product_with_the_right_hand_sides_equals_the_stored_one(depth, pair_symmetric):
+    # without storing S the assembly forms S @ vn tile by tile (diagonal and off-diagonal tiles,
+    # the last one partial: 300 panels are not a multiple of the tile side)
+    p = PanelArrays.from_mesh(box(size=(3.0, 1.6, 1.2), center=(0.4, 0.0, -0.6), panels=300))
+    rng = np.random.default_rng(3)
+    vn = rng.standard_normal((p.centers.shape[0], 5)) + 1j * rng.standard_normal((p.centers.shape[0], 5))
+    for omega in (0.8, 4.0):
+        k, tab, ftab = _tables(omega, depth)
+        block = _Block(p, p, True, depth, pair_symmetric=pair_symmetric)
+        s, x = block.matrices(k, tab, ftab)
+        s_vn, x_vn = block.matrices(k, tab, ftab, vn)
+        assert np.array_equal(x, x_vn)
+        assert np.abs(s_vn - s @ vn).max() <= 1e-13 * np.abs(s @ vn).max()
+
+
+@pytest.mark.parametrize("depth", [np.inf, 3.0])
 @pytest.mark.parametrize("want_d", [True, False])
 @pytest.mark.parametrize("order, panels", [(2, 100), (5, 100), (6, 150)])
 def test_rotation_paired_assembly_equals_the_plain_one(depth, want_d, order, panels):
