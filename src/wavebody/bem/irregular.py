@@ -50,8 +50,10 @@ from wavebody.mesh.mesh import Mesh
 __all__ = ["irregular_wavenumbers", "stands_on_bed", "MAX_LID_PANELS"]
 
 #: Largest number of lid cells used for the estimate (the waterplane is covered by cells the size
-#: of the waterline edges unless that would take more).
-MAX_LID_PANELS = 500
+#: of the waterline edges unless that would take more). 300 rather than 500: the rotated box
+#: 4 x 1.5 x 1.5 m (1200 hull panels) 0.35 -> 0.49 % from the exact first value, the benchmark's
+#: barge (2052 hull panels, no symmetry) 605 -> 300 lid cells and 1.5 -> 1.1 s.
+MAX_LID_PANELS = 300
 
 
 def stands_on_bed(hull: Mesh, water_depth: float) -> bool:
