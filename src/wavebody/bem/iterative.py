@@ -155,11 +155,13 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
         if stop.any():  # drop the finished columns
             keep = ~stop
             idx = idx[keep]
-            # copy only the Krylov vectors made so far: the rest of a fresh np.zeros stays unmapped
-            # (a plain basis[keep] would touch, and so hold, the whole preallocated basis)
-            used = np.zeros((basis.shape[0], idx.size, n), dtype=basis.dtype)
-            used[: it + 2] = basis[: it + 2, keep]
-            basis = used
+            # compact the running columns to the front, in place and only the Krylov vectors made
+            # so far (a copy would hold the old and the new basis at once; the rest of the
+            # preallocated np.zeros stays unmapped); basis[j] stays one contiguous block
+            for new, old in enumerate(np.flatnonzero(keep)):
+                if new != old:
+                    basis[: it + 2, new] = basis[: it + 2, old]
+            basis = basis[:, : idx.size]
             hess, cs, sn, g = hess[keep], cs[keep], sn[keep], g[keep]
     return x, converged, it + 1
 
