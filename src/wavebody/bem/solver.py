@@ -553,10 +553,12 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     extent = float(np.hypot(*np.ptp(mesh.vertices[:, :2], axis=0)))  # no two points further apart horizontally
     radius = float(np.sqrt((mesh.vertices[:, 0] ** 2 + mesh.vertices[:, 1] ** 2).max()))
     k_max = float(wavenumber(np.sqrt(k_top * g), water_depth, g)) if k_top > 0 else 0.0
+    # the panels of a rotation-symmetric mesh are in sector order (the Kochin functions use it)
+    rotation_order = sym.n if isinstance(sym, Rotation) else 1
     if not diagnostics:
         theta = np.zeros(0)
     elif kochin_theta is None:
-        theta = kochin_angles(k_max, radius)
+        theta = kochin_angles(k_max, radius, multiple_of=rotation_order)
     else:
         theta = np.asarray(kochin_theta, dtype=float).ravel()
     nt = theta.size
@@ -663,7 +665,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             diff[iw], fk[iw], hask[iw] = d_all[:nb], fk_all[:nb], h_all[:nb]
             if diagnostics:
                 dn = np.concatenate([nrm, -dphi_dn[:nb].T], axis=1)
-                h = kochin_functions(theta, k, water_depth, p.qpoints, p.qweights, p.normals, phi[:, :nd + nb], dn)
+                h = kochin_functions(theta, k, water_depth, p.qpoints, p.qweights, p.normals, phi[:, :nd + nb], dn,
+                                     rotation_order=rotation_order)
                 if mu is not None:  # the far field of the lid: phi = ... - int_L G mu, mu = K psi
                     h -= kochin_functions(theta, k, water_depth, lid_panels.qpoints, lid_panels.qweights,
                                           lid_panels.normals, np.zeros_like(mu[:, :nd + nb]), mu[:, :nd + nb])

@@ -36,12 +36,28 @@ from numba import njit, prange
 __all__ = ["kochin_functions", "far_field_damping", "kochin_angles", "newman_damping"]
 
 
-def kochin_angles(k: float, radius: float, *, minimum: int = 36) -> np.ndarray:
+def kochin_angles(k: float, radius: float, *, minimum: int = 36, multiple_of: int = 1) -> np.ndarray:
     """A uniform grid of directions (rad) that resolves |H(theta)|^2 for a body of horizontal
     radius ``radius`` (m) at wavenumber ``k`` (rad/m): the trapezoidal rule on it is exact for
-    the Fourier modes of H H* up to about 2 (k radius + 10)."""
+    the Fourier modes of H H* up to about 2 (k radius + 10). With ``multiple_of`` = n the number
+    of directions is rounded up to a multiple of n (a body with an n-fold rotational symmetry:
+    :func:`kochin_functions` then works out the plane waves for one sector only)."""
     n = max(minimum, 4 * int(np.ceil(k * radius)) + 40)
+    step = max(1, int(multiple_of))
+    n = step * (-(-n // step))
     return np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+
+
+def _sector_shift(theta: np.ndarray, n_panels: int, rotation_order: int) -> int:
+    """Directions per sector (theta[t + shift] = theta[t] + 2 pi / order) if ``theta`` is the
+    uniform grid over [0, 2 pi) from 0 with a multiple of ``rotation_order`` directions and the
+    panels split into that many sectors; 0 otherwise."""
+    nt = theta.size
+    if rotation_order < 2 or nt == 0 or nt % rotation_order or n_panels % rotation_order:
+        return 0
+    if not np.allclose(theta, 2.0 * np.pi * np.arange(nt) / nt, rtol=0.0, atol=1e-12):
+        return 0
+    return nt // rotation_order
 
 
 def _depth_factor(k: float, z: np.ndarray, water_depth: float) -> tuple[np.ndarray, np.ndarray]:
@@ -54,7 +70,8 @@ def _depth_factor(k: float, z: np.ndarray, water_depth: float) -> tuple[np.ndarr
 
 
 def kochin_functions(theta: np.ndarray, k: float, water_depth: float, qpoints: np.ndarray, qweights: np.ndarray,
-                     normals: np.ndarray, phi: np.ndarray, dphi_dn: np.ndarray) -> np.ndarray:
+                     normals: np.ndarray, phi: np.ndarray, dphi_dn: np.ndarray, *,
+                     rotation_order: int = 0) -> np.ndarray:
     """Kochin functions H_m(theta) of panel-constant potentials.
 
     Parameters
@@ -72,6 +89,14 @@ def kochin_functions(theta: np.ndarray, k: float, water_depth: float, qpoints: n
     phi, dphi_dn : (n, m) complex
         Potentials (m^2/s per unit motion or wave amplitude) and their normal derivatives on the
         panels.
+    rotation_order : int
+        n >= 2 if the panels are in sector order, sector p being the first one rotated by
+        2 pi p / n counter-clockwise about the z axis (a mesh from
+        :func:`wavebody.bem.symmetry.rotation_symmetrized`). On a grid ``theta`` from
+        :func:`kochin_angles` with ``multiple_of`` = n, the plane-wave factors of sector p in the
+        direction theta are those of the first sector in the direction theta - 2 pi p / n, so
+        they are evaluated for the first sector only (n times fewer sines and cosines; any
+        other grid falls back to the plain sum).
 
     Returns
     -------
@@ -83,15 +108,25 @@ def kochin_functions(theta: np.ndarray, k: float, water_depth: float, qpoints: n
     pts = qpoints.reshape(-1, 3)
     z_fac, dz_log = _depth_factor(k, pts[:, 2], water_depth)
     nq = qweights.shape[1]
-    return _kochin_sum(np.ascontiguousarray(theta, dtype=float), float(k),
-                       np.ascontiguousarray(qpoints, dtype=float), np.ascontiguousarray(qweights, dtype=float),
-                       np.ascontiguousarray(z_fac.reshape(-1, nq)), np.ascontiguousarray(dz_log.reshape(-1, nq)),
-                       np.ascontiguousarray(normals, dtype=float), np.ascontiguousarray(phi, dtype=np.complex128),
-                       np.ascontiguousarray(dphi_dn, dtype=np.complex128))
+    theta = np.ascontiguousarray(theta, dtype=float)
+    z_fac = np.ascontiguousarray(z_fac.reshape(-1, nq))
+    dz_log = np.ascontiguousarray(dz_log.reshape(-1, nq))
+    qpoints = np.ascontiguousarray(qpoints, dtype=float)
+    qweights = np.ascontiguousarray(qweights, dtype=float)
+    normals = np.ascontiguousarray(normals, dtype=float)
+    phi = np.ascontiguousarray(phi, dtype=np.complex128)
+    dphi_dn = np.ascontiguousarray(dphi_dn, dtype=np.complex128)
+    shift = _sector_shift(theta, qweights.shape[0], int(rotation_order))
+    if not shift:
+        return _kochin_sum_plain(theta, float(k), qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn)
+    ns = qweights.shape[0] // int(rotation_order)
+    # the plane-wave factors of the first sector, in every direction (n_theta x n / order)
+    e, de = _plane_wave_factors(theta, float(k), qpoints[:ns], qweights[:ns], z_fac[:ns], dz_log[:ns], normals[:ns])
+    return _kochin_sum_sectors(e, de, shift, phi, dphi_dn)
 
 
 @njit(cache=True, parallel=True)
-def _kochin_sum(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn):
+def _kochin_sum_plain(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn):
     """sum over panels j and their quadrature points q of
     w Z(z) e^{-i k (x cos t + y sin t)} [dphi_dn_j - phi_j (-i k (n_x cos t + n_y sin t) + n_z Z'/Z)]."""
     n_theta = theta.shape[0]
@@ -113,6 +148,55 @@ def _kochin_sum(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_d
                 de_sum += e * (hor + normals[j, 2] * dz_log[j, q])
             for col in range(m):
                 acc[col] += dphi_dn[j, col] * e_sum - phi[j, col] * de_sum
+        for col in range(m):
+            out[col, t] = acc[col]
+    return out
+
+
+@njit(cache=True, parallel=True)
+def _plane_wave_factors(theta, k, qpoints, qweights, z_fac, dz_log, normals):
+    """(n_theta, n) complex E and dE/dn of the panels j, summed over their quadrature points q:
+    sum_q w Z(z) e^{-i k (x cos t + y sin t)} [1, -i k (n_x cos t + n_y sin t) + n_z Z'/Z]."""
+    n_theta = theta.shape[0]
+    n, nq = qweights.shape
+    e = np.empty((n_theta, n), dtype=np.complex128)
+    de = np.empty((n_theta, n), dtype=np.complex128)
+    for t in prange(n_theta):
+        c = np.cos(theta[t])
+        s = np.sin(theta[t])
+        for j in range(n):
+            hor = -1j * k * (normals[j, 0] * c + normals[j, 1] * s)
+            e_sum = 0.0 + 0.0j
+            de_sum = 0.0 + 0.0j
+            for q in range(nq):
+                arg = -k * (qpoints[j, q, 0] * c + qpoints[j, q, 1] * s)
+                w = qweights[j, q] * z_fac[j, q] * complex(np.cos(arg), np.sin(arg))
+                e_sum += w
+                de_sum += w * (hor + normals[j, 2] * dz_log[j, q])
+            e[t, j] = e_sum
+            de[t, j] = de_sum
+    return e, de
+
+
+@njit(cache=True, parallel=True)
+def _kochin_sum_sectors(e, de, shift, phi, dphi_dn):
+    """H[col, t] = sum_j dphi_dn[j, col] E_j(t) - phi[j, col] dE_j(t), the factors ``e``, ``de``
+    being those of the first sector (n_s panels): panel p n_s + j of sector p takes those of
+    panel j in the direction t - p ``shift``."""
+    n_theta, n_s = e.shape
+    n, m = phi.shape
+    sectors = n // n_s
+    out = np.zeros((m, n_theta), dtype=np.complex128)
+    for t in prange(n_theta):
+        acc = np.zeros(m, dtype=np.complex128)
+        for p in range(sectors):
+            tt = (t - p * shift) % n_theta
+            for j in range(n_s):
+                ej = e[tt, j]
+                dej = de[tt, j]
+                row = p * n_s + j
+                for col in range(m):
+                    acc[col] += dphi_dn[row, col] * ej - phi[row, col] * dej
         for col in range(m):
             out[col, t] = acc[col]
     return out

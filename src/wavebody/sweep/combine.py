@@ -58,7 +58,8 @@ SHARED: tuple[str, ...] = (
 _PER_FREQUENCY_SETTINGS = ("lid_used",)
 
 
-def sweep_kochin_angles(mesh: Mesh, omega: Sequence[float], *, water_depth: float, g: float) -> np.ndarray:
+def sweep_kochin_angles(mesh: Mesh, omega: Sequence[float], *, water_depth: float, g: float,
+                        symmetry: str = "auto") -> np.ndarray:
     """The Kochin directions (rad) that :func:`~wavebody.bem.solver.solve` picks for a whole sweep.
 
     Parameters
@@ -71,6 +72,9 @@ def sweep_kochin_angles(mesh: Mesh, omega: Sequence[float], *, water_depth: floa
         Depth (m) or ``inf``.
     g : float
         Gravity (m/s^2).
+    symmetry : str
+        The solver's ``symmetry`` argument: with a rotational symmetry of order n the number of
+        directions is a multiple of n, as the solver makes it.
 
     Returns
     -------
@@ -79,12 +83,15 @@ def sweep_kochin_angles(mesh: Mesh, omega: Sequence[float], *, water_depth: floa
         wavenumber of the largest frequency and the body's horizontal radius, computed as the
         solver does.
     """
+    from wavebody.bem.symmetry import Rotation, resolve_symmetry
+
     omegas = np.asarray(omega, dtype=float).ravel()
     finite_w = omegas[np.isfinite(omegas) & (omegas > 0)]
     k_top = float(np.max(finite_w) ** 2 / g) if finite_w.size else 0.0
     k_max = float(wavenumber(np.sqrt(k_top * g), float(water_depth), g)) if k_top > 0 else 0.0
     radius = float(np.sqrt((mesh.vertices[:, 0] ** 2 + mesh.vertices[:, 1] ** 2).max()))
-    return kochin_angles(k_max, radius)
+    sym = resolve_symmetry(mesh, symmetry)
+    return kochin_angles(k_max, radius, multiple_of=sym.n if isinstance(sym, Rotation) else 1)
 
 
 def frequency_part(raw: RawResults, i: int) -> RawResults:

@@ -290,7 +290,7 @@ def _solve_missing(mesh, kwargs, omegas, missing, done, *, store, scheduler, pro
             base["check"] = False
             if base.get("diagnostics", True):
                 base["kochin_theta"] = sweep_kochin_angles(mesh, omegas, water_depth=float(kwargs.get(
-                    "water_depth", np.inf)), g=float(kwargs.get("g", 9.81)))
+                    "water_depth", np.inf)), g=float(kwargs.get("g", 9.81)), symmetry=kwargs.get("symmetry", "auto"))
         parts = [_Part(tuple(c), {**base, "omega": omegas[c]}) for c in chunks]
         if client is not None:
             from wavebody.sweep.distributed import run_on_cluster

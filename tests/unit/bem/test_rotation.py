@@ -129,10 +129,13 @@ def test_irregular_frequencies_by_fourier_mode():
 
 # ------------------------------------------------------------------ the solve against the full one
 def _compare(mesh, n, **kwargs):
-    """The rotation-symmetric solve against the full solve of the same panels and lid, to 1e-9."""
+    """The rotation-symmetric solve against the full solve of the same panels and lid, to 1e-9
+    (the Kochin functions on the same directions: the symmetric solve picks a multiple of n)."""
     work = rotation_symmetrized(mesh, n)
-    full = solve(work, symmetry="none", lid=rotational_lid_mesh(work, n), check=False, **kwargs)
     sym = solve(mesh, symmetry="rotation", check=False, **kwargs)
+    assert sym.kochin_theta.size % n == 0
+    full = solve(work, symmetry="none", lid=rotational_lid_mesh(work, n), check=False, kochin_theta=sym.kochin_theta,
+                 **kwargs)
     assert sym.settings["symmetry"] == [f"rotation:{n}"]
     assert full.settings["symmetry"] == []
     np.testing.assert_array_equal(sym.lid_used, full.lid_used)

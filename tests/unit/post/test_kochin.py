@@ -88,3 +88,31 @@ def test_newman_relation_on_a_hemisphere():
     hull = sphere(1.0, panels=500)
     raw = solve(hull, omega=[np.sqrt(1.0 * G)], dofs=("Surge", "Heave"), rho=RHO, g=G, check=False)
     np.testing.assert_allclose(raw.newman_damping[0], np.diag(raw.radiation_damping[0]), rtol=5e-3)
+
+
+@pytest.mark.parametrize("depth", [np.inf, 1.5])
+def test_kochin_functions_of_a_rotation_symmetric_mesh_from_one_sector(depth):
+    # the plane-wave factors of the first sector, shifted by a sector per rotation, give the same
+    # Kochin functions as the sum over every panel; a grid not aligned with the sectors takes the
+    # plain sum
+    from wavebody.bem.panels import PanelArrays
+    from wavebody.bem.symmetry import rotation_symmetrized
+    from wavebody.mesh.shapes import vertical_cylinder
+
+    order = 16
+    mesh = rotation_symmetrized(vertical_cylinder(1.0, draft=0.5, panels=300, disk="polar"), order)
+    p = PanelArrays.from_mesh(mesh)
+    rng = np.random.default_rng(5)
+    shape = (p.areas.size, 3)
+    phi = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    dn = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    k = 1.7
+    theta = kochin_angles(k, 1.0, multiple_of=order)
+    assert theta.size % order == 0 and theta.size >= kochin_angles(k, 1.0).size
+    plain = kochin_functions(theta, k, depth, p.qpoints, p.qweights, p.normals, phi, dn)
+    sectors = kochin_functions(theta, k, depth, p.qpoints, p.qweights, p.normals, phi, dn, rotation_order=order)
+    assert np.abs(sectors - plain).max() <= 1e-12 * np.abs(plain).max()
+    shifted = theta + 0.1
+    np.testing.assert_array_equal(
+        kochin_functions(shifted, k, depth, p.qpoints, p.qweights, p.normals, phi, dn, rotation_order=order),
+        kochin_functions(shifted, k, depth, p.qpoints, p.qweights, p.normals, phi, dn))

@@ -69,6 +69,13 @@ def test_sweep_kochin_angles_are_those_the_solver_picks(small_hull):
     res = solve(small_hull, omega=omega, check=False)
     np.testing.assert_array_equal(sweep_kochin_angles(small_hull, omega, water_depth=np.inf, g=9.81),
                                   res.kochin_theta)
+    # a body of revolution: a multiple of the rotation order, as the solver picks it
+    from wavebody.mesh.shapes import vertical_cylinder
+
+    polar = vertical_cylinder(1.0, draft=0.5, panels=120, disk="polar")
+    res = solve(polar, omega=omega, check=False)
+    assert res.kochin_theta.size % int(res.settings["symmetry"][0].split(":")[1]) == 0
+    np.testing.assert_array_equal(sweep_kochin_angles(polar, omega, water_depth=np.inf, g=9.81), res.kochin_theta)
     # in finite depth the wavenumber of the largest frequency is larger: more directions
     deep = sweep_kochin_angles(small_hull, [6.0], water_depth=np.inf, g=9.81)
     shallow = sweep_kochin_angles(small_hull, [0.5], water_depth=0.6, g=9.81)
