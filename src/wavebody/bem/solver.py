@@ -63,12 +63,39 @@ SMALL_SYSTEM = 600
 DIAGNOSTIC_RTOL = 1e-5
 
 
-def newman_headings(k: float, radius: float) -> np.ndarray:
+def newman_headings(k: float, radius: float, multiple_of: int = 1) -> np.ndarray:
     """Uniform headings (rad) over [0, 2 pi) on which the trapezoidal rule integrates |X(beta)|^2
     of a body of horizontal radius ``radius`` (m) at wavenumber ``k``: its Fourier modes reach
-    about 2 (k radius + 6)."""
+    about 2 (k radius + 6). With ``multiple_of`` = n their number is a multiple of n (a body with
+    an n-fold rotational symmetry: the excitation at the headings of the first 2 pi / n gives all
+    the others, :func:`_rotated_excitation`)."""
     n = max(16, 2 * int(np.ceil(k * radius)) + 16)
+    step = max(1, int(multiple_of))
+    n = step * (-(-n // step))
     return np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+
+
+def _rotated_excitation(q: np.ndarray, weighted: np.ndarray, order: int, w: float, rho: float) -> np.ndarray:
+    """Excitation (order * b, nd) at the headings beta_c + 2 pi p / order (index p b + c) of a hull
+    whose panels are in sector order (sector p = the first rotated by 2 pi p / order), from the
+    total potential ``q`` (n, b) = incident (panel mean) + diffraction at the b headings beta_c.
+
+    Rotating the whole problem by alpha_p = 2 pi p / order maps the hull onto itself and the wave
+    of heading beta onto that of beta + alpha_p, so the pressure at the panel rotated by alpha_p
+    is that of the wave beta at the panel itself:
+    X_j(beta + alpha_p) = -i omega rho sum_i q_i(beta) (n_j dS) at panel R(alpha_p) i, the panel of
+    the same place in the sector p further on (any DOF definition: only the hull is symmetric)."""
+    n, nd = weighted.shape
+    ns = n // order
+    # pair[c, s, t, j] = sum_l q[(s, l), c] weighted[(t, l), j]: sector s's potentials against the
+    # normals of sector t; the rotation by p pairs each sector s with t = s + p
+    c = q.shape[1]
+    a = q.reshape(order, ns, c).transpose(2, 0, 1).reshape(c * order, ns)
+    b = weighted.reshape(order, ns, nd).transpose(1, 0, 2).reshape(ns, order * nd)
+    pair = (a @ b).reshape(c, order, order, nd)
+    s_idx = np.arange(order)
+    out = pair[:, s_idx[None, :], (s_idx[None, :] + s_idx[:, None]) % order].sum(axis=2)  # (c, p, nd)
+    return -1j * w * rho * out.transpose(1, 0, 2).reshape(order * q.shape[1], nd)
 
 
 def _potentials(formulation: str, s: np.ndarray, x: np.ndarray, vn: np.ndarray, label: str,
@@ -613,7 +640,9 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             ftab = tuple(prepare_finite_depth(w, water_depth, g, max_distance=extent)) if finite else ftab_deep
             kq = max(k, big_k)
             # the user's headings, then (for Newman's relation) a uniform set over the full circle
-            extra = newman_headings(k, radius) if diagnostics else np.zeros(0)
+            # (with a rotational symmetry only those of the first sector: the rest by rotation)
+            extra = newman_headings(k, radius, multiple_of=rotation_order) if diagnostics else np.zeros(0)
+            extra = extra[: extra.size // rotation_order]
             heads = np.concatenate([betas, extra])
             # Neumann data: radiation (n_j) and diffraction (-dphi_I/dn, panel-averaged over the Gauss rule)
             phi_inc_mean, dphi_dn = panel_incident_fields(p.qpoints, p.qweights, p.normals, p.areas, w, k, heads, g=g,
@@ -672,8 +701,11 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
                                           lid_panels.normals, np.zeros_like(mu[:, :nd + nb]), mu[:, :nd + nb])
                 kochin_rad[iw], kochin_dif[iw] = h[:nd], h[nd:]
                 far_field[iw] = far_field_damping(h[:nd], theta, omega=w, k=k, water_depth=water_depth, rho=rho, g=g)
-                newman[iw] = newman_damping(fk_all[nb:] + d_all[nb:], omega=w, k=k, water_depth=water_depth, rho=rho,
-                                            g=g)
+                excitation = fk_all[nb:] + d_all[nb:]
+                if rotation_order > 1:
+                    excitation = _rotated_excitation(phi[:, nd + nb:] + phi_inc_mean[nb:].T, weighted, rotation_order,
+                                                     w, rho)
+                newman[iw] = newman_damping(excitation, omega=w, k=k, water_depth=water_depth, rho=rho, g=g)
             log.debug("solved %s", label)
             # drop this frequency's matrices before the next ones are assembled (peak memory)
             mats = lid_mats = per_part = sv = x = None

@@ -220,3 +220,29 @@ def test_a_given_lid_is_used_if_it_has_the_rotation(caplog):
         square = solve(hull, symmetry="rotation", lid=lid_mesh(work), **kw)
     assert square.settings["symmetry"] == ["xz", "yz"]
     assert any("is not symmetric under the rotation by 360/28" in r.getMessage() for r in caplog.records)
+
+
+def test_excitation_at_the_rotated_headings_from_the_first_sector():
+    # the Froude-Krylov part alone (the incident wave rotates with the heading): the excitation at
+    # beta + 2 pi p / n from the panel potentials at beta, moments about an off-axis centre
+    from wavebody.bem.panels import PanelArrays, generalized_normals
+    from wavebody.bem.results import DOF_NAMES
+    from wavebody.bem.solver import _rotated_excitation, newman_headings
+    from wavebody.waves.incident import panel_incident_fields
+
+    n = detect_rotation(_polar_cylinder())
+    mesh = rotation_symmetrized(_polar_cylinder(), n)
+    p = PanelArrays.from_mesh(mesh)
+    weighted = generalized_normals(p, CENTRE, DOF_NAMES) * p.areas[:, None]
+    w, rho = 2.0, 1025.0
+    k = w * w / G
+    heads = newman_headings(k, 1.0, multiple_of=n)
+    assert heads.size % n == 0
+    base = heads[: heads.size // n]
+    phi_base, _ = panel_incident_fields(p.qpoints, p.qweights, p.normals, p.areas, w, k, base, g=G,
+                                        water_depth=np.inf)
+    phi_all, _ = panel_incident_fields(p.qpoints, p.qweights, p.normals, p.areas, w, k, heads, g=G,
+                                       water_depth=np.inf)
+    direct = -1j * w * rho * (weighted.T @ phi_all.T).T
+    rotated = _rotated_excitation(phi_base.T, weighted, n, w, rho)
+    assert np.abs(rotated - direct).max() <= 1e-10 * np.abs(direct).max()
