@@ -328,10 +328,16 @@ def rotation_characters(n: int) -> np.ndarray:
     return np.exp(2j * np.pi * np.outer(m, m) / n)
 
 
+#: Entries from which the FFTs of a rotation share their transforms out over the solver's
+#: threads (below it the threads cost more than they save: the 52 x 37 x 37 blocks of a 1924-panel
+#: cylinder take 1.3 ms on one thread, 1.5 ms on two)
+FFT_THREADED_SIZE = 1 << 20
+
+
 def _fft(a: np.ndarray, inverse: bool = False) -> np.ndarray:
-    """FFT (or inverse FFT) along the first axis, the transforms shared out over the solver's threads."""
+    """FFT (or inverse FFT) along the first axis; large arrays over the solver's threads."""
     transform = scipy.fft.ifft if inverse else scipy.fft.fft
-    return transform(a, axis=0, workers=solver_threads())
+    return transform(a, axis=0, workers=solver_threads() if a.size >= FFT_THREADED_SIZE else 1)
 
 
 def rotation_combine(blocks: np.ndarray) -> np.ndarray:
