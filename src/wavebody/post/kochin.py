@@ -125,12 +125,27 @@ def kochin_functions(theta: np.ndarray, k: float, water_depth: float, qpoints: n
     return _kochin_sum_sectors(e, de, shift, phi, dphi_dn)
 
 
+@njit(cache=True, inline="always")
+def _panel_factors(j, c, s, k, qpoints, qweights, z_fac, dz_log, normals):
+    """E and dE/dn of panel j in the direction (c, s) = (cos t, sin t), summed over its quadrature
+    points q: sum_q w Z(z) e^{-i k (x c + y s)} [1, -i k (n_x c + n_y s) + n_z Z'/Z]."""
+    hor = -1j * k * (normals[j, 0] * c + normals[j, 1] * s)
+    e_sum = 0.0 + 0.0j
+    de_sum = 0.0 + 0.0j
+    for q in range(qweights.shape[1]):
+        arg = -k * (qpoints[j, q, 0] * c + qpoints[j, q, 1] * s)
+        w = qweights[j, q] * z_fac[j, q] * complex(np.cos(arg), np.sin(arg))
+        e_sum += w
+        de_sum += w * (hor + normals[j, 2] * dz_log[j, q])
+    return e_sum, de_sum
+
+
 @njit(cache=True, parallel=True)
 def _kochin_sum_plain(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn):
     """sum over panels j and their quadrature points q of
     w Z(z) e^{-i k (x cos t + y sin t)} [dphi_dn_j - phi_j (-i k (n_x cos t + n_y sin t) + n_z Z'/Z)]."""
     n_theta = theta.shape[0]
-    n, nq = qweights.shape
+    n = qweights.shape[0]
     m = phi.shape[1]
     out = np.zeros((m, n_theta), dtype=np.complex128)
     for t in prange(n_theta):
@@ -138,14 +153,7 @@ def _kochin_sum_plain(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, 
         s = np.sin(theta[t])
         acc = np.zeros(m, dtype=np.complex128)
         for j in range(n):
-            hor = -1j * k * (normals[j, 0] * c + normals[j, 1] * s)
-            e_sum = 0.0 + 0.0j
-            de_sum = 0.0 + 0.0j
-            for q in range(nq):
-                arg = -k * (qpoints[j, q, 0] * c + qpoints[j, q, 1] * s)
-                e = qweights[j, q] * z_fac[j, q] * complex(np.cos(arg), np.sin(arg))
-                e_sum += e
-                de_sum += e * (hor + normals[j, 2] * dz_log[j, q])
+            e_sum, de_sum = _panel_factors(j, c, s, k, qpoints, qweights, z_fac, dz_log, normals)
             for col in range(m):
                 acc[col] += dphi_dn[j, col] * e_sum - phi[j, col] * de_sum
         for col in range(m):
@@ -155,26 +163,16 @@ def _kochin_sum_plain(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, 
 
 @njit(cache=True, parallel=True)
 def _plane_wave_factors(theta, k, qpoints, qweights, z_fac, dz_log, normals):
-    """(n_theta, n) complex E and dE/dn of the panels j, summed over their quadrature points q:
-    sum_q w Z(z) e^{-i k (x cos t + y sin t)} [1, -i k (n_x cos t + n_y sin t) + n_z Z'/Z]."""
+    """(n_theta, n) complex E and dE/dn of the panels (:func:`_panel_factors`) in every direction."""
     n_theta = theta.shape[0]
-    n, nq = qweights.shape
+    n = qweights.shape[0]
     e = np.empty((n_theta, n), dtype=np.complex128)
     de = np.empty((n_theta, n), dtype=np.complex128)
     for t in prange(n_theta):
         c = np.cos(theta[t])
         s = np.sin(theta[t])
         for j in range(n):
-            hor = -1j * k * (normals[j, 0] * c + normals[j, 1] * s)
-            e_sum = 0.0 + 0.0j
-            de_sum = 0.0 + 0.0j
-            for q in range(nq):
-                arg = -k * (qpoints[j, q, 0] * c + qpoints[j, q, 1] * s)
-                w = qweights[j, q] * z_fac[j, q] * complex(np.cos(arg), np.sin(arg))
-                e_sum += w
-                de_sum += w * (hor + normals[j, 2] * dz_log[j, q])
-            e[t, j] = e_sum
-            de[t, j] = de_sum
+            e[t, j], de[t, j] = _panel_factors(j, c, s, k, qpoints, qweights, z_fac, dz_log, normals)
     return e, de
 
 
