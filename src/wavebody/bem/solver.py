@@ -462,8 +462,10 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     kochin_theta : sequence of float, optional
         Directions (rad) of the Kochin functions; by default the uniform grid of
         :func:`wavebody.post.kochin.kochin_angles` that resolves the largest wavenumber of
-        ``omega``. Give the grid of a whole sweep when solving it in parts, so that the parts
-        concatenate (:mod:`wavebody.sweep`).
+        ``omega`` (with a rotational symmetry of order n used, a multiple of n directions, so
+        that the plane waves are worked out for one sector). Give the grid of a whole sweep when
+        solving it in parts, so that the parts concatenate (:mod:`wavebody.sweep`,
+        :func:`wavebody.sweep.combine.sweep_kochin_angles`).
 
     Returns
     -------
