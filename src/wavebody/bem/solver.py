@@ -59,17 +59,22 @@ HASKIND_BAND = 0.15
 # thread each, several at a time.
 SMALL_SYSTEM = 600
 # GMRES tolerance of the extra headings of Newman's relation (a diagnostic checked to 2 %: an
-# error of about this size in their excitation is far below it)
-DIAGNOSTIC_RTOL = 1e-5
+# error of about this size in their excitation, and in the damping from it, is far below it)
+DIAGNOSTIC_RTOL = 1e-4
 
 
 def newman_headings(k: float, radius: float, multiple_of: int = 1) -> np.ndarray:
     """Uniform headings (rad) over [0, 2 pi) on which the trapezoidal rule integrates |X(beta)|^2
     of a body of horizontal radius ``radius`` (m) at wavenumber ``k``: its Fourier modes reach
-    about 2 (k radius + 6). With ``multiple_of`` = n their number is a multiple of n (a body with
-    an n-fold rotational symmetry: the excitation at the headings of the first 2 pi / n gives all
-    the others, :func:`_rotated_excitation`)."""
-    n = max(16, 2 * int(np.ceil(k * radius)) + 16)
+    about 2 k radius and then fall off like J_m(k radius)^2, super-exponentially past
+    m = k radius + (k radius)^(1/3): n = 2 ceil(k radius) + 8 + 2 ceil((k radius)^(1/3)) leaves a
+    relative error of the integral below 2e-6 (below 1e-8 up to k radius = 5; the excitation of
+    random points in the disk of that radius, against a rule ten times as fine), far below the
+    check's 2 %. With ``multiple_of`` = n their number is a multiple of n (a body with an n-fold
+    rotational symmetry: the excitation at the headings of the first 2 pi / n gives all the
+    others, :func:`_rotated_excitation`)."""
+    kr = k * radius
+    n = max(12, 2 * int(np.ceil(kr)) + 8 + 2 * int(np.ceil(np.cbrt(kr))))
     step = max(1, int(multiple_of))
     n = step * (-(-n // step))
     return np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)

@@ -116,3 +116,26 @@ def test_kochin_functions_of_a_rotation_symmetric_mesh_from_one_sector(depth):
     np.testing.assert_array_equal(
         kochin_functions(shifted, k, depth, p.qpoints, p.qweights, p.normals, phi, dn, rotation_order=order),
         kochin_functions(shifted, k, depth, p.qpoints, p.qweights, p.normals, phi, dn))
+
+
+@pytest.mark.parametrize("kr", [0.3, 2.0, 4.7, 12.0, 30.0])
+def test_newman_headings_integrate_the_excitation_of_a_body_of_that_radius(kr):
+    # an excitation with the Fourier content of a body of radius r: plane-wave phases summed over
+    # random points of the disk of radius r (random complex weights); the trapezoidal rule on the
+    # solver's headings against a rule ten times as fine
+    from wavebody.bem.solver import newman_headings
+
+    rng = np.random.default_rng(int(10 * kr))
+    radius, k = 2.0, kr / 2.0
+    rad = radius * np.sqrt(rng.uniform(0, 1, 300))
+    ang = rng.uniform(0, 2 * np.pi, 300)
+    x, y = rad * np.cos(ang), rad * np.sin(ang)
+    w = rng.standard_normal(300) + 1j * rng.standard_normal(300)
+
+    def mean_square(beta):
+        phase = np.exp(1j * k * (np.outer(np.cos(beta), x) + np.outer(np.sin(beta), y)))
+        return np.mean(np.abs(phase @ w) ** 2)
+
+    beta = newman_headings(k, radius)
+    fine = np.linspace(0, 2 * np.pi, 10 * beta.size, endpoint=False)
+    assert abs(mean_square(beta) / mean_square(fine) - 1.0) < (1e-8 if kr <= 5 else 2e-6)
