@@ -32,7 +32,8 @@ from wavebody.bem.symmetry import Planes, Rotation, resolve_symmetry
 from wavebody.checks.preflight import preflight
 from wavebody.errors import SolverError
 from wavebody.mesh.mesh import Mesh
-from wavebody.post.kochin import far_field_damping, kochin_angles, kochin_functions, newman_damping
+from wavebody.post.kochin import (far_field_damping, kochin_angles, kochin_functions, newman_damping,
+                                  uniform_angles)
 from wavebody.waves.dispersion import wavenumber
 from wavebody.waves.incident import panel_incident_fields
 
@@ -74,10 +75,7 @@ def newman_headings(k: float, radius: float, multiple_of: int = 1) -> np.ndarray
     rotational symmetry: the excitation at the headings of the first 2 pi / n gives all the
     others, :func:`_rotated_excitation`)."""
     kr = k * radius
-    n = max(12, 2 * int(np.ceil(kr)) + 8 + 2 * int(np.ceil(np.cbrt(kr))))
-    step = max(1, int(multiple_of))
-    n = step * (-(-n // step))
-    return np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    return uniform_angles(max(12, 2 * int(np.ceil(kr)) + 8 + 2 * int(np.ceil(np.cbrt(kr)))), multiple_of)
 
 
 def _rotated_excitation(q: np.ndarray, weighted: np.ndarray, order: int, w: float, rho: float) -> np.ndarray:
