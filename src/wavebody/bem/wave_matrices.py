@@ -21,9 +21,11 @@ import numpy as np
 from numba import njit, prange
 
 from wavebody.green.finite_depth import finite_depth_term, prepare_finite_depth
-from wavebody.green.infinite_depth import wave_term
+from wavebody.green.infinite_depth import wave_term, wave_terms
 
 FOUR_PI = 4.0 * np.pi
+#: -1 / 4 pi (a product: a complex divided by a float is a complex division in numba)
+M_INV_4PI = -1.0 / FOUR_PI
 #: side of the square tiles of the pair-symmetric assembly (entries)
 TILE = 32
 _G = 0.5 / np.sqrt(3.0)
@@ -52,6 +54,13 @@ def _kernel(rh, zi, qz, k, finite, tab, ftab):
     big_x = k * rh
     big_y = -k * (zi + qz)
     f, fx = wave_term(big_x, big_y, tab[0], tab[1], tab[2], tab[3])
+    return _deep_parts(k, big_x, big_y, f, fx)
+
+
+@njit(cache=True, inline="always")
+def _deep_parts(k, big_x, big_y, f, fx):
+    """The deep-water bracket's wave part (value, d/dR, d/dz, d/dzeta) from F and F_X at
+    X = K R, Y = -K (z + zeta)."""
     r0 = np.sqrt(big_x * big_x + big_y * big_y)
     d_v = 2.0 * k * k * (f + 1.0 / r0)  # d/dz = d/dzeta of F(X, -K(z + zeta))
     return 2.0 * k * f + 0.0j, 2.0 * k * k * fx + 0.0j, d_v + 0.0j, d_v + 0.0j
@@ -72,9 +81,9 @@ def _normal_part(dx, dy, rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, wan
     """d/dn_xi (direct, source normal n_j) or n_i . grad_x (source formulation) of the kernel
     from its R, z, zeta derivatives; (dx, dy) = x - xi horizontally, rh its length."""
     if want_d:
-        hor = -d_r * (njx * dx + njy * dy) / rh if rh > 0.0 else 0.0
+        hor = d_r * (-(njx * dx + njy * dy) / rh) if rh > 0.0 else 0.0
         return hor + njz * d_zeta
-    hor = d_r * (nix * dx + niy * dy) / rh if rh > 0.0 else 0.0
+    hor = d_r * ((nix * dx + niy * dy) / rh) if rh > 0.0 else 0.0
     return hor + niz * d_z
 
 
@@ -154,9 +163,17 @@ def _centroid_pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, 
     dx = fpoints[ri, 0] - centers[j, 0]
     dy = fpoints[ri, 1] - centers[j, 1]
     rh = np.sqrt(dx * dx + dy * dy)
-    zi = fpoints[ri, 2]
-    zj = centers[j, 2]
-    val, d_r, d_z, d_zeta = _kernel(rh, zi, zj, k, finite, tab, ftab)
+    val, d_r, d_z, d_zeta = _kernel(rh, fpoints[ri, 2], centers[j, 2], k, finite, tab, ftab)
+    return _centroid_pair_from(ri, j, rj, i, val, d_r, d_z, d_zeta, fpoints, fnormals, centers, normals, areas,
+                               want_d)
+
+
+@njit(cache=True, inline="always")
+def _centroid_pair_from(ri, j, rj, i, val, d_r, d_z, d_zeta, fpoints, fnormals, centers, normals, areas, want_d):
+    """:func:`_centroid_pair` from the kernel's (value, d/dR, d/dz, d/dzeta) of the pair (ri, j)."""
+    dx = fpoints[ri, 0] - centers[j, 0]
+    dy = fpoints[ri, 1] - centers[j, 1]
+    rh = np.sqrt(dx * dx + dy * dy)
     x_ij = _normal_part(dx, dy, rh, d_r, d_z, d_zeta, fnormals[ri, 0], fnormals[ri, 1], fnormals[ri, 2],
                         normals[j, 0], normals[j, 1], normals[j, 2], want_d)
     ex = fpoints[rj, 0] - centers[i, 0]
@@ -164,6 +181,22 @@ def _centroid_pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, 
     x_ji = _normal_part(ex, ey, rh, d_r, d_zeta, d_z, fnormals[rj, 0], fnormals[rj, 1], fnormals[rj, 2],
                         normals[i, 0], normals[i, 1], normals[i, 2], want_d)
     return areas[j] * val, areas[j] * x_ij, areas[i] * val, areas[i] * x_ji
+
+
+@njit(cache=True, inline="always")
+def _is_centroid_pair(ri, j, i, k, fpoints, centers, radii):
+    """Both entries (ri, j) and (rj, i) of a pair take the centroid rule (see :func:`_entry`)."""
+    rmax = max(radii[i], radii[j])
+    d_img = np.sqrt((fpoints[ri, 0] - centers[j, 0]) ** 2 + (fpoints[ri, 1] - centers[j, 1]) ** 2
+                    + (fpoints[ri, 2] + centers[j, 2]) ** 2)
+    return d_img >= 8.0 * rmax and k * rmax <= 0.5
+
+
+@njit(cache=True, inline="always")
+def _with_rankine(ri, j, rj, i, s_ij, x_ij, s_ji, x_ji, s_rankine, x_rankine):
+    """Entries (ri, j) and (rj, i) of S and X: the wave parts plus the Rankine parts, times -1/4 pi."""
+    return ((s_rankine[ri, j] + s_ij) * M_INV_4PI, (x_rankine[ri, j] + x_ij) * M_INV_4PI,
+            (s_rankine[rj, i] + s_ji) * M_INV_4PI, (x_rankine[rj, i] + x_ji) * M_INV_4PI)
 
 
 def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
@@ -239,10 +272,7 @@ def _pair_values(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, ra
     images of the centroids i and j under inverse horizontal isometries (see
     :func:`_centroid_pair`): one kernel evaluation for both when both take the centroid rule, else
     each by its own rule. Returns (S_ri_j, X_ri_j, S_rj_i, X_rj_i)."""
-    rmax = max(radii[i], radii[j])
-    d_img = np.sqrt((fpoints[ri, 0] - centers[j, 0]) ** 2 + (fpoints[ri, 1] - centers[j, 1]) ** 2
-                    + (fpoints[ri, 2] + centers[j, 2]) ** 2)
-    if d_img >= 8.0 * rmax and k * rmax <= 0.5:
+    if _is_centroid_pair(ri, j, i, k, fpoints, centers, radii):
         s_ij, x_ij, s_ji, x_ji = _centroid_pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, want_d,
                                                 finite, tab, ftab)
     else:
@@ -250,8 +280,25 @@ def _pair_values(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, ra
                             want_d, finite, tab, ftab)
         s_ji, x_ji = _entry(rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
                             want_d, finite, tab, ftab)
-    return (-(s_rankine[ri, j] + s_ij) / FOUR_PI, -(x_rankine[ri, j] + x_ij) / FOUR_PI,
-            -(s_rankine[rj, i] + s_ji) / FOUR_PI, -(x_rankine[rj, i] + x_ji) / FOUR_PI)
+    return _with_rankine(ri, j, rj, i, s_ij, x_ij, s_ji, x_ji, s_rankine, x_rankine)
+
+
+@njit(cache=True, inline="always")
+def _put_tile_pair(i, j, i0, j0, diagonal, store_s, v_ij, x_ij, v_ji, x_ji, s_out, x_out, s_ij, s_ji):
+    """Store the entries (i, j) and (j, i) of a pair-symmetric tile: X in ``x_out``; S in ``s_out``
+    or in the tile's buffers ``s_ij`` (rows of the tile) and ``s_ji`` (its transpose; a diagonal
+    tile holds both triangles in ``s_ij``)."""
+    x_out[i, j] = x_ij
+    x_out[j, i] = x_ji
+    if store_s:
+        s_out[i, j] = v_ij
+        s_out[j, i] = v_ji
+    elif diagonal:
+        s_ij[i - i0, j - j0] = v_ij
+        s_ij[j - i0, i - j0] = v_ji
+    else:
+        s_ij[i - i0, j - j0] = v_ij
+        s_ji[j - j0, i - i0] = v_ji
 
 
 @njit(cache=True, inline="always")
@@ -290,8 +337,8 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
             if p == q:
                 ws, wx = _entry(ri, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
                                 qweights, want_d, finite, tab, ftab)
-                _store(s_out, acc, vn, store_s, tid, ri, i, -(s_rankine[ri, i] + ws) / FOUR_PI)
-                x_out[ri, i] = -(x_rankine[ri, i] + wx) / FOUR_PI
+                _store(s_out, acc, vn, store_s, tid, ri, i, (s_rankine[ri, i] + ws) * M_INV_4PI)
+                x_out[ri, i] = (x_rankine[ri, i] + wx) * M_INV_4PI
                 j_start = i + 1
             for j in range(j_start, n):
                 _pair(ri, j, (q - 1) * n + j, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
@@ -321,33 +368,52 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
             # the products with vn below when S itself is not stored
             s_ij = np.zeros((0 if store_s else i_end - i0, j_end - j0), dtype=np.complex128)
             s_ji = np.zeros((0 if store_s else j_end - j0, i_end - i0), dtype=np.complex128)
+            # deep water: a row's centroid pairs go through the batched kernel (wave_terms)
+            cols = np.empty(TILE, dtype=np.int64)
+            bx = np.empty(TILE)
+            by = np.empty(TILE)
+            bf = np.empty(TILE, dtype=np.complex128)
+            bfx = np.empty(TILE, dtype=np.complex128)
+            work = np.empty((2, TILE))
+            patch = np.empty(TILE, dtype=np.int64)
             for i in range(i0, i_end):
                 j_start = j0
                 if bi == bj:
                     ws, wx = _entry(i, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
                                     qpoints, qweights, want_d, finite, tab, ftab)
-                    value = -(s_rankine[i, i] + ws) / FOUR_PI
+                    value = (s_rankine[i, i] + ws) * M_INV_4PI
                     if store_s:
                         s_out[i, i] = value
                     else:
                         s_ij[i - i0, i - j0] = value
-                    x_out[i, i] = -(x_rankine[i, i] + wx) / FOUR_PI
+                    x_out[i, i] = (x_rankine[i, i] + wx) * M_INV_4PI
                     j_start = i + 1
+                nb = 0
                 for j in range(j_start, j_end):
+                    if not finite and _is_centroid_pair(i, j, i, k, fpoints, centers, radii):
+                        dx = fpoints[i, 0] - centers[j, 0]
+                        dy = fpoints[i, 1] - centers[j, 1]
+                        cols[nb] = j
+                        bx[nb] = k * np.sqrt(dx * dx + dy * dy)
+                        by[nb] = -k * (fpoints[i, 2] + centers[j, 2])
+                        nb += 1
+                        continue
                     v_ij, x_ij, v_ji, x_ji = _pair_values(i, j, j, i, k, fpoints, fnormals, centers, normals, areas,
                                                           radii, corners, qpoints, qweights, s_rankine, x_rankine,
                                                           want_d, finite, tab, ftab)
-                    x_out[i, j] = x_ij
-                    x_out[j, i] = x_ji
-                    if store_s:
-                        s_out[i, j] = v_ij
-                        s_out[j, i] = v_ji
-                    elif bi == bj:  # the transpose lies in the same (diagonal) tile
-                        s_ij[i - i0, j - j0] = v_ij
-                        s_ij[j - i0, i - j0] = v_ji
-                    else:
-                        s_ij[i - i0, j - j0] = v_ij
-                        s_ji[j - j0, i - i0] = v_ji
+                    _put_tile_pair(i, j, i0, j0, bi == bj, store_s, v_ij, x_ij, v_ji, x_ji, s_out, x_out, s_ij,
+                                   s_ji)
+                if nb > 0:
+                    wave_terms(bx, by, nb, bf, bfx, work, patch, tab[0], tab[1], tab[2], tab[3])
+                    for q in range(nb):
+                        j = cols[q]
+                        val, d_r, d_z, d_zeta = _deep_parts(k, bx[q], by[q], bf[q], bfx[q])
+                        w_ij, y_ij, w_ji, y_ji = _centroid_pair_from(i, j, j, i, val, d_r, d_z, d_zeta, fpoints,
+                                                                     fnormals, centers, normals, areas, want_d)
+                        v_ij, x_ij, v_ji, x_ji = _with_rankine(i, j, j, i, w_ij, y_ij, w_ji, y_ji, s_rankine,
+                                                               x_rankine)
+                        _put_tile_pair(i, j, i0, j0, bi == bj, store_s, v_ij, x_ij, v_ji, x_ji, s_out, x_out,
+                                       s_ij, s_ji)
             if not store_s:
                 # this tile's part of S @ vn by BLAS (a diagonal tile holds both triangles)
                 acc[tid, i0:i_end] += np.dot(s_ij, vn[j0:j_end])
@@ -369,6 +435,6 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
             else:
                 ws, wx = _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
                                 qweights, want_d, finite, tab, ftab)
-            _store(s_out, acc, vn, store_s, tid, i, j, -(s_rankine[i, j] + ws) / FOUR_PI)
-            x_out[i, j] = -(x_rankine[i, j] + wx) / FOUR_PI
+            _store(s_out, acc, vn, store_s, tid, i, j, (s_rankine[i, j] + ws) * M_INV_4PI)
+            x_out[i, j] = (x_rankine[i, j] + wx) * M_INV_4PI
     return s_out, x_out

@@ -104,7 +104,7 @@ from numba import carray, njit, prange
 from wavebody.green.bessel import j0j1, jy01
 from wavebody.green.chebyshev import chebyshev_values as _cheb_fill, stack_buffer as _stack_buffer
 
-__all__ = ["DeepWaterTable", "load_deep_water_table", "wave_term", "wave_term_arrays"]
+__all__ = ["DeepWaterTable", "load_deep_water_table", "wave_term", "wave_term_arrays", "wave_terms"]
 
 _JIT = dict(cache=True, fastmath=False, error_model="numpy", nogil=True)
 
@@ -229,6 +229,51 @@ def _far_field(X, Y, R0):
     return -n_sum, X * inv * inv * nx_sum
 
 
+@njit(inline="always", **_JIT)
+def _table_coordinates(X, Y, R0, meta, lut, rings):
+    """Patch index and local coordinates (p, s, t) of (X, Y) in the table (R0 < R_big)."""
+    yr = Y + R0
+    ir = lut[int(R0 * meta[0])]
+    s = R0 * rings[ir, 0] + rings[ir, 1]
+    u = (X / yr) * rings[ir, 2]  # tau = tan(theta/2) = X / (Y + R0), times n_tau
+    js = int(u)
+    nth = int(rings[ir, 4])
+    if js >= nth:
+        js = nth - 1
+    return int(rings[ir, 3]) + js, s, 2.0 * (u - js) - 1.0
+
+
+@njit(inline="always", **_JIT)
+def _near_field(X, Y, R0, q, qx):
+    r"""F and F_X for R0 < R_big from the table's smooth parts ``q`` = Q and ``qx`` = Q_X."""
+    yr = Y + R0
+    ey = math.exp(-Y)
+    bj0, bj1 = j0j1(X)
+    lg = math.log(yr)
+    p = q - ey * bj0 * lg
+    px = qx + ey * (bj1 * lg - bj0 * X / (R0 * yr))
+    if X == 0.0:
+        return complex(p, math.pi * ey * bj0), complex(0.0, 0.0)
+    return complex(p, math.pi * ey * bj0), complex(px, -math.pi * ey * bj1)
+
+
+@njit(**_JIT)
+def _far_field_term(X, Y, R0):
+    """F and F_X for R0 >= R_big (asymptotic series and Bessel functions)."""
+    ey = math.exp(-Y)
+    p, px = _far_field(X, Y, R0)
+    if X > 1.0:
+        bj0, bj1, by0, by1 = jy01(X)
+        if Y < 40.0:
+            p -= math.pi * ey * by0
+            px += math.pi * ey * by1
+    else:
+        bj0, bj1 = j0j1(X)
+    if X == 0.0:
+        return complex(p, math.pi * ey * bj0), complex(0.0, 0.0)
+    return complex(p, math.pi * ey * bj0), complex(px, -math.pi * ey * bj1)
+
+
 @njit(**_JIT)
 def wave_term(X, Y, meta, lut, rings, coef):
     r"""Wave term :math:`F(X, Y)` and :math:`F_X` of the deep-water Green function.
@@ -249,34 +294,53 @@ def wave_term(X, Y, meta, lut, rings, coef):
         :math:`F_X = P_X - i\pi e^{-Y}J_1(X)`.  :math:`F_Y = -F - 1/R_0`.
     """
     R0 = math.sqrt(X * X + Y * Y)
-    ey = math.exp(-Y)
-    if R0 < meta[1]:
-        yr = Y + R0
-        ir = lut[int(R0 * meta[0])]
-        s = R0 * rings[ir, 0] + rings[ir, 1]
-        u = (X / yr) * rings[ir, 2]  # tau = tan(theta/2) = X / (Y + R0), times n_tau
-        js = int(u)
-        nth = int(rings[ir, 4])
-        if js >= nth:
-            js = nth - 1
-        t = 2.0 * (u - js) - 1.0
-        q, qx = _cheb2_pair(coef, int(rings[ir, 3]) + js, s, t)
-        bj0, bj1 = j0j1(X)
-        lg = math.log(yr)
-        p = q - ey * bj0 * lg
-        px = qx + ey * (bj1 * lg - bj0 * X / (R0 * yr))
-    else:
-        p, px = _far_field(X, Y, R0)
-        if X > 1.0:
-            bj0, bj1, by0, by1 = jy01(X)
-            if Y < 40.0:
-                p -= math.pi * ey * by0
-                px += math.pi * ey * by1
+    if R0 >= meta[1]:
+        return _far_field_term(X, Y, R0)
+    p, s, t = _table_coordinates(X, Y, R0, meta, lut, rings)
+    q, qx = _cheb2_pair(coef, p, s, t)
+    return _near_field(X, Y, R0, q, qx)
+
+
+@njit(**_JIT)
+def wave_terms(X, Y, m, F, FX, work, patch, meta, lut, rings, coef):
+    r""":func:`wave_term` of the first ``m`` entries of ``X`` and ``Y``, into ``F[:m]`` and ``FX[:m]``.
+
+    The same values as ``m`` calls of :func:`wave_term`, in three passes over the batch (table
+    coordinates; patch sums; Bessel functions, exponential and logarithm): the passes have no
+    dependence from one entry to the next, so the processor overlaps the long chains of
+    consecutive entries (a patch sum is a chain of dependent multiply-adds), which one call per
+    entry does not allow. About 1.3 x fewer cycles per evaluation in the assembly loop.
+
+    Parameters
+    ----------
+    X, Y : (>= m,) float
+        As for :func:`wave_term` (not checked).
+    m : int
+        Number of entries.
+    F, FX : (>= m,) complex
+        Outputs.
+    work : (2, >= m) float
+        Scratch.
+    patch : (>= m,) int64
+        Scratch.
+    meta, lut, rings, coef : ndarray
+        The fields of :class:`DeepWaterTable`.
+    """
+    for k in range(m):
+        R0 = math.sqrt(X[k] * X[k] + Y[k] * Y[k])
+        if R0 < meta[1]:
+            patch[k], work[0, k], work[1, k] = _table_coordinates(X[k], Y[k], R0, meta, lut, rings)
         else:
-            bj0, bj1 = j0j1(X)
-    if X == 0.0:
-        return complex(p, math.pi * ey * bj0), complex(0.0, 0.0)
-    return complex(p, math.pi * ey * bj0), complex(px, -math.pi * ey * bj1)
+            patch[k] = -1
+    for k in range(m):
+        if patch[k] >= 0:
+            work[0, k], work[1, k] = _cheb2_pair(coef, patch[k], work[0, k], work[1, k])
+    for k in range(m):
+        R0 = math.sqrt(X[k] * X[k] + Y[k] * Y[k])
+        if patch[k] >= 0:
+            F[k], FX[k] = _near_field(X[k], Y[k], R0, work[0, k], work[1, k])
+        else:
+            F[k], FX[k] = _far_field_term(X[k], Y[k], R0)
 
 
 @njit(parallel=True, **_JIT)

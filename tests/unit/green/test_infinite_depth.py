@@ -196,6 +196,24 @@ def test_scalar_kernel_matches_arrays(table):
         assert f == F[k] and fx == FX[k]
 
 
+def test_the_batched_kernel_equals_the_scalar_one(table):
+    # table patches (incl. X = 0 and Y = 0), the far field (R0 >= 32) and its near-axis branch,
+    # mixed in one batch and only the first m entries used
+    from wavebody.green.infinite_depth import wave_terms
+
+    rng = np.random.default_rng(3)
+    X = np.concatenate([[0.0, 0.3, 5.0, 40.0, 0.5, 31.9, 0.7], rng.uniform(0, 40, 30)])
+    Y = np.concatenate([[2.0, 0.0, 1.0, 3.0, 70.0, 1.0, 33.0], rng.uniform(0, 40, 30)])
+    m = X.size - 3
+    F = np.zeros(X.size, dtype=complex)
+    FX = np.zeros(X.size, dtype=complex)
+    wave_terms(X, Y, m, F, FX, np.empty((2, X.size)), np.empty(X.size, dtype=np.int64), *table)
+    for k in range(m):
+        f, fx = wave_term(X[k], Y[k], *table)
+        assert f == F[k] and fx == FX[k], k
+    assert np.all(F[m:] == 0) and np.all(FX[m:] == 0)
+
+
 def test_rejects_invalid_input():
     with pytest.raises(ValueError):
         wave_term_arrays([0.0], [0.0])
