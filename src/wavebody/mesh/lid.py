@@ -56,8 +56,9 @@ def waterline_loops(mesh: Mesh, *, decimals: int = 9) -> list[np.ndarray]:
 
 
 def _signed_area(poly: np.ndarray) -> float:
+    """Shoelace area (m^2) of a closed polygon (n, 2), positive counter-clockwise."""
     x, y = poly[:, 0], poly[:, 1]
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    return 0.5 * float(x[:-1] @ y[1:] - x[1:] @ y[:-1] + x[-1] * y[0] - x[0] * y[-1])
 
 
 def _is_convex(poly: np.ndarray) -> bool:
@@ -75,6 +76,16 @@ def _inside(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     x2, y2 = np.roll(poly[:, 0], -1)[None, :], np.roll(poly[:, 1], -1)[None, :]
     crosses = ((y1 > y) != (y2 > y)) & (x < (x2 - x1) * (y - y1) / np.where(y2 != y1, y2 - y1, 1.0) + x1)
     return np.count_nonzero(crosses, axis=1) % 2 == 1
+
+
+def _without_collinear(poly: np.ndarray) -> np.ndarray:
+    """``poly`` without the vertices where it goes straight on (the waterline of a flat side is
+    many collinear edges: one edge each for the clipping)."""
+    d1 = poly - np.roll(poly, 1, axis=0)
+    d2 = np.roll(poly, -1, axis=0) - poly
+    cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    turn = np.abs(cross) > 1e-9 * np.linalg.norm(d1, axis=1) * np.linalg.norm(d2, axis=1)
+    return poly[turn] if np.count_nonzero(turn) >= 3 else poly
 
 
 def _clip_convex(cell: np.ndarray, poly: np.ndarray) -> np.ndarray:
@@ -170,6 +181,7 @@ def lid_mesh(hull: Mesh, *, panel_size: float | None = None, margin: float | Non
         xs = np.linspace(lo[0], hi[0], n[0] + 1)
         ys = np.linspace(lo[1], hi[1], n[1] + 1)
         convex = _is_convex(poly)
+        corners = _without_collinear(poly) if convex else poly
         cell_area = (xs[1] - xs[0]) * (ys[1] - ys[0])
         gx, gy = np.meshgrid(xs, ys, indexing="ij")
         node_inside = _inside(np.stack([gx.ravel(), gy.ravel()], axis=1), poly).reshape(gx.shape)
@@ -193,7 +205,7 @@ def lid_mesh(hull: Mesh, *, panel_size: float | None = None, margin: float | Non
                     continue  # non-convex waterline: whole cells only
                 if not corners_in.any() and not poly_in_cell:
                     continue  # wholly outside (a convex polygon cannot cross a cell otherwise)
-                piece = _clip_convex(cell, poly)
+                piece = _clip_convex(cell, corners)
                 if len(piece) < 3 or abs(_signed_area(piece)) < 1e-3 * cell_area:
                     continue
                 if any(np.any(_inside(piece, h)) or np.any(_inside(h, piece)) for h in holes):

@@ -79,3 +79,19 @@ def test_cells_holding_agrees_with_the_point_in_polygon_test():
             for j in range(len(ys) - 1):
                 cell = np.array([[xs[i], ys[j]], [xs[i + 1], ys[j]], [xs[i + 1], ys[j + 1]], [xs[i], ys[j + 1]]])
                 assert held[i, j] == bool(np.any(_inside(pts, cell))), (i, j)
+
+
+def test_collinear_waterline_vertices_are_dropped_for_the_clipping():
+    from wavebody.mesh.lid import _without_collinear
+
+    t = np.linspace(0.0, 1.0, 7)[:-1]
+    side = np.stack([t, np.zeros_like(t)], axis=1)  # a unit square, 6 edges per side
+    square = np.concatenate([side, side[:, ::-1] * [0, 1] + [1, 0], 1 - side, (1 - side[:, ::-1]) * [0, 1]])
+    corners = _without_collinear(square)
+    assert corners.tolist() == [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+    phi = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    circle = np.stack([np.cos(phi), np.sin(phi)], axis=1)
+    assert _without_collinear(circle).shape == circle.shape
+    # the rotated box's lid is the same with and without the merge: its area is the waterplane's
+    barge = box(size=(4.0, 1.5, 1.0), center=(0.0, 0.0, -0.25), panels=600).rotated_z(0.3)
+    assert lid_mesh(barge, margin=0.0).areas.sum() == pytest.approx(6.0, rel=1e-12)
