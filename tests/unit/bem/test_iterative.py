@@ -190,3 +190,46 @@ def test_the_budget_counts_only_the_columns_still_running(monkeypatch):
     x = solve_system(a, b)
     assert 20 <= iterations[0] <= 50
     assert np.abs(a @ x - b).max() < 1e-8 * np.abs(b).max()
+
+
+def test_a_block_of_dependent_right_hand_sides_drops_the_repeated_directions(monkeypatch):
+    """Twelve right-hand sides in the span of four (the loads of a cylinder and combinations of
+    them): one shared Krylov space solves all twelve in the iterations of the four, each column
+    to its tolerance, and no wider than four columns after the first product."""
+    import wavebody.bem.iterative as iterative
+
+    a, b4 = _bem_system()
+    rng = np.random.default_rng(5)
+    b = np.concatenate([b4, b4 @ (rng.standard_normal((4, 8)) + 1j * rng.standard_normal((4, 8)))], axis=1)
+    widths = []
+    real_extend = iterative._KrylovBlock.extend
+
+    def spy(self, w):
+        widths.append(w.shape[0])
+        return real_extend(self, w)
+
+    monkeypatch.setattr(iterative._KrylovBlock, "extend", spy)
+    x, ok, iterations = gmres(a, b, tol=1e-10)
+    _, ok4, iterations4 = gmres(a, b4, tol=1e-10)
+    assert ok.all() and ok4.all()
+    assert iterations <= iterations4 + 1
+    assert max(widths[1:iterations]) <= 4
+    res = np.linalg.norm(a @ x - b, axis=0) / np.linalg.norm(b, axis=0)
+    assert res.max() < 1e-10
+    np.testing.assert_allclose(x, np.linalg.solve(a, b), rtol=0, atol=1e-8 * np.abs(x).max())
+
+
+def test_the_shared_krylov_space_needs_fewer_iterations_than_one_per_column():
+    """The excitation problems of many headings (incident-wave potentials on the panels, a
+    smooth family): block GMRES converges in fewer iterations than any single heading alone."""
+    from wavebody.mesh.shapes import vertical_cylinder
+
+    a, _ = _bem_system()
+    c = vertical_cylinder(1.0, draft=0.5, panels=400, clustering=True).centers
+    beta = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    b = np.exp(c[:, 2:3] + 1j * (np.outer(c[:, 0], np.cos(beta)) + np.outer(c[:, 1], np.sin(beta))))
+    x, ok, iterations = gmres(a, b, tol=1e-9)
+    single = [gmres(a, b[:, j:j + 1], tol=1e-9)[2] for j in range(0, 16, 4)]
+    assert ok.all()
+    assert iterations < min(single)
+    assert (np.linalg.norm(a @ x - b, axis=0) / np.linalg.norm(b, axis=0)).max() < 1e-9
