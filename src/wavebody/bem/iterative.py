@@ -1,32 +1,24 @@
-"""Block GMRES on all right-hand sides at once, for the dense boundary-element systems.
+"""GMRES on all right-hand sides at once, for the dense boundary-element systems.
 
 The systems of the solver are of the second kind (1/2 I + D, with the lid -I on its rows), whose
 eigenvalues cluster near 1/2: unrestarted GMRES converges in a few tens of iterations for every
-right-hand side, independently of the number of panels. The right-hand sides of one tolerance
-form a block whose Krylov space is shared (block GMRES: each column's solution is sought in the
-space built from all of them), which needs far fewer iterations than one Krylov space per column
-when the right-hand sides are related: the diffraction problems at the many headings of Newman's
-relation converge in 5 block iterations where one space each took 10-11 (the rotated barge, 2052
-panels: 100 against 212 column products; its 7 load problems 98 against 131). Each iteration
-costs one matrix product A @ V for the new Krylov vectors of every block still running (one
-BLAS-3 product), their orthogonalisation against the block's basis and a small least-squares
-problem; the whole solve costs about iterations x 8 N^2 m flops against 8/3 N^3 for the LU
-factorisation: it wins at large N. The matrix is not overwritten and no factors are stored
-(memory: the matrix plus m (iterations + 1) N for the Krylov bases).
+right-hand side, independently of the number of panels. Each iteration of :func:`gmres` costs
+one matrix product A @ V (N x N by N x m, a BLAS-3 product for the m right-hand sides still
+running) plus the orthogonalisation of each column's Krylov vector against its own basis, so the
+whole solve costs about iterations x 8 N^2 m flops against 8/3 N^3 for the LU factorisation:
+it wins when iterations x m < N / 3, at large N. The matrix is not overwritten and no factors
+are stored (memory: the matrix plus m (iterations + 1) N for the Krylov bases).
 
-Each block stops when every column's residual |b - A x| / |b| is below the block's tolerance
-(the diagnostics' extra headings need fewer digits than the loads, so they form their own
-block); a block whose new Krylov directions are (to within far less than its tolerance) already
-in its space drops them, so that an easy column does not keep the block wide. A column that has
-not converged within ``max_iter`` iterations is reported to the caller, which then falls back to
-the direct LU solve (:func:`wavebody.bem.linear.factor_and_solve`), so a hard frequency is never
+Each column stops when its residual |b - A x| / |b| is below its tolerance (given per column:
+the diagnostics' extra headings need fewer digits than the loads); a column that has not
+converged within ``max_iter`` iterations is reported to the caller, which then falls back to the
+direct LU solve (:func:`wavebody.bem.linear.factor_and_solve`), so a hard frequency is never
 returned unconverged.
 
-The block Arnoldi process uses classical Gram-Schmidt applied twice (as accurate as modified
-Gram-Schmidt and done with matrix products) and a QR factorisation with column pivoting of each
-new block; the residuals come from the least-squares problem of the block Hessenberg matrix
-(Saad, Iterative Methods for Sparse Linear Systems, 2nd ed., 2003, sec. 6.12; Gutknecht, Block
-Krylov space methods for linear systems with multiple right-hand sides, 2007).
+The Arnoldi process uses classical Gram-Schmidt applied twice (as accurate as modified
+Gram-Schmidt and done with matrix products), and the residual norm of every column is tracked by
+Givens rotations of its Hessenberg matrix (Saad & Schultz 1986; Saad, Iterative Methods for
+Sparse Linear Systems, 2nd ed., 2003, sec. 6.5).
 
 Example
 -------
@@ -43,19 +35,15 @@ Example
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
 
 __all__ = ["gmres"]
-
-#: a new Krylov direction whose norm after the orthogonalisation is below DROP x tolerance x |A v|
-#: is dropped from its block (see :class:`_KrylovBlock`)
-DROP = 1e-3
 
 
 def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-10,
           max_iter: int = 100, shift: float = 0.0, predict: bool = False,
           budget: float | None = None) -> tuple[np.ndarray, np.ndarray, int]:
-    """Solve ``(matrix + shift I) @ x = rhs`` by block GMRES, one block per tolerance.
+    """Solve ``(matrix + shift I) @ x = rhs`` column by column with unrestarted GMRES, all columns
+    together.
 
     Parameters
     ----------
@@ -66,19 +54,18 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     tol : float or (m,) array
         Relative residual |b - A x|_2 / |b|_2 at which each column stops.
     max_iter : int
-        Largest number of block iterations.
+        Largest Krylov dimension per column.
     shift : float
         Added to the diagonal (the 1/2 of the second-kind equation) without forming the sum.
     predict : bool
         Stop early (from the 8th iteration on) when the geometric rate of the residuals so far
-        predicts that the blocks still running will not reach their tolerances within the
+        predicts that the columns still running will not reach their tolerances within the
         budget: the caller's direct solve then wastes little.
     budget : float, optional
         The work allowed, in column products (one column times the matrix: 8 N^2 flops); the
-        blocks that have converged, and the directions a block has dropped, no longer count. By
-        default ``max_iter`` times the number of columns. With ``predict``, GMRES gives up when
-        the work done plus half the predicted remainder (GMRES usually speeds up as it goes)
-        exceeds it.
+        columns that have converged no longer count. By default ``max_iter`` times the number of
+        columns. With ``predict``, GMRES gives up when the work done plus half the predicted
+        remainder (GMRES usually speeds up as it goes) exceeds it.
 
     Returns
     -------
@@ -87,10 +74,8 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     converged : (m,) bool array
         Which columns reached their tolerance.
     iterations : int
-        Iterations (block matrix products) performed.
+        Iterations (matrix products) performed.
     """
-    from wavebody.bem.linear import blas_threads
-
     a = np.asarray(matrix)
     b = np.asarray(rhs, dtype=np.result_type(a.dtype, rhs.dtype, np.float64))
     n, m = b.shape
@@ -98,138 +83,91 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     norms = np.linalg.norm(b, axis=0)
     x = np.zeros_like(b)
     converged = norms == 0.0
-    running = np.flatnonzero(~converged)
-    if running.size == 0:
+    idx = np.flatnonzero(~converged)  # the columns still running, in the order of the arrays below
+    if idx.size == 0:
         return x, converged, 0
     k = max(1, min(max_iter, n))
-    groups = [_KrylovBlock(b, cols, tols[cols[0]], norms, k) for cols in _by_tolerance(running, tols)]
-    allowed = float(k * running.size if budget is None else budget)
+    # basis[j, c]: Krylov vector j of column c; iteration-major, so that the memory touched is the
+    # vectors made so far (numpy's large arrays may be backed by 2 MB pages: a column-major basis
+    # would map a page per column at every iteration)
+    basis = np.zeros((k + 1, idx.size, n), dtype=b.dtype)
+    hess = np.zeros((idx.size, k + 1, k), dtype=b.dtype)  # rotated to upper triangular as it grows
+    cs = np.zeros((idx.size, k), dtype=b.dtype)
+    sn = np.zeros((idx.size, k), dtype=b.dtype)
+    g = np.zeros((idx.size, k + 1), dtype=b.dtype)
+    basis[0] = (b[:, idx] / norms[idx]).T
+    g[:, 0] = norms[idx]
+    allowed = float(k * idx.size if budget is None else budget)
     spent = 0.0  # column products so far
     it = 0
     for it in range(k):
-        live = [grp for grp in groups if not grp.done]
-        blocks = [grp.current() for grp in live]
-        sizes = [blk.shape[0] for blk in blocks]
-        spent += sum(sizes)
-        # one matrix product for the new Krylov vectors of every block still running
-        w_all = np.concatenate(blocks) @ a.T
+        spent += idx.size
+        v_it = basis[it]
+        w = v_it @ a.T
         if shift != 0.0:
-            w_all += shift * np.concatenate(blocks)
-        start = 0
-        for grp, size in zip(live, sizes):
-            # the block's small factorisations on one BLAS thread: several would spend more waking
-            # up than working, and leave the next matrix product slower
-            with blas_threads(1):
-                grp.extend(w_all[start:start + size])
-            start += size
-            if grp.converged():
-                x[:, grp.cols] = grp.solution()
-                converged[grp.cols] = True
-                grp.done = True
-            elif grp.size == 0:  # an invariant Krylov space without the tolerance: singular there
-                grp.done = True
-        live = [grp for grp in groups if not grp.done]
-        if not live:
+            w += shift * v_it
+        v = basis[: it + 1].transpose(1, 0, 2)  # (columns, vectors, n): strided views, BLAS-able
+        hcol = np.zeros((idx.size, it + 1), dtype=b.dtype)
+        for _ in range(2):  # classical Gram-Schmidt, twice (batched matrix-vector products)
+            h = np.matmul(v, w.conj()[:, :, None])[:, :, 0].conj()
+            w -= np.matmul(h[:, None, :], v)[:, 0, :]
+            hcol += h
+        beta = np.linalg.norm(w, axis=1)
+        basis[it + 1] = w / np.where(beta > 0.0, beta, 1.0)[:, None]
+        # apply the previous Givens rotations to the new column, then eliminate its subdiagonal
+        col = np.concatenate([hcol, beta[:, None].astype(b.dtype)], axis=1)
+        for j in range(it):
+            c, s = cs[:, j], sn[:, j]
+            top = c * col[:, j] + s * col[:, j + 1]
+            col[:, j + 1] = -np.conj(s) * col[:, j] + np.conj(c) * col[:, j + 1]
+            col[:, j] = top
+        r = np.sqrt(np.abs(col[:, it]) ** 2 + np.abs(col[:, it + 1]) ** 2)
+        ok = r > 0.0
+        r_safe = np.where(ok, r, 1.0)
+        c = np.where(ok, np.conj(col[:, it] / r_safe), 1.0)
+        s = np.where(ok, np.conj(col[:, it + 1] / r_safe), 0.0)
+        cs[:, it], sn[:, it] = c, s
+        col[:, it] = r
+        col[:, it + 1] = 0.0
+        hess[:, : it + 2, it] = col
+        g_next = -np.conj(s) * g[:, it]
+        g[:, it] *= c
+        g[:, it + 1] = g_next
+        resid = np.abs(g_next) / norms[idx]
+        reached = resid <= tols[idx]
+        # an invariant Krylov space (beta = 0) without the tolerance: the matrix is singular there
+        stop = reached | (beta == 0.0)
+        for c_local in np.flatnonzero(reached):
+            y = _upper_solve(hess[c_local, : it + 1, : it + 1], g[c_local, : it + 1])
+            x[:, idx[c_local]] = basis[: it + 1, c_local].T @ y
+            converged[idx[c_local]] = True
+        if stop.all():
             break
         if predict and it >= 7:
             # iterations each running column needs at its geometric rate so far; GMRES usually
             # speeds up as it goes (superlinear convergence): half the predicted remainder counts
-            remainder = 0.0
-            worst = 0.0
-            for grp in live:
-                rate = grp.residuals ** (1.0 / (it + 1))
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    needed = np.where(rate < 1.0, np.log(grp.tol) / np.log(rate), np.inf)
-                worst = max(worst, float(np.max(needed)))
-                remainder += grp.size * max(float(np.max(needed)) - (it + 1), 0.0)
-            if worst > 2 * k or spent + 0.5 * remainder > allowed:
+            rate = resid[~stop] ** (1.0 / (it + 1))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                needed = np.where(rate < 1.0, np.log(tols[idx][~stop]) / np.log(rate), np.inf)
+            remainder = float(np.sum(np.maximum(needed - (it + 1), 0.0)))
+            if np.max(needed) > 2 * k or spent + 0.5 * remainder > allowed:
                 break
+        if stop.any():  # drop the finished columns
+            keep = ~stop
+            idx = idx[keep]
+            # compact the running columns to the front, in place and only the Krylov vectors made
+            # so far (a copy would hold the old and the new basis at once; the rest of the
+            # preallocated np.zeros stays unmapped); basis[j] stays one contiguous block
+            for new, old in enumerate(np.flatnonzero(keep)):
+                if new != old:
+                    basis[: it + 2, new] = basis[: it + 2, old]
+            basis = basis[:, : idx.size]
+            hess, cs, sn, g = hess[keep], cs[keep], sn[keep], g[keep]
     return x, converged, it + 1
 
 
-def _by_tolerance(columns: np.ndarray, tols: np.ndarray) -> list[np.ndarray]:
-    """The columns grouped by equal tolerance (each group one block), in their order."""
-    return [columns[tols[columns] == t] for t in np.unique(tols[columns])]
+def _upper_solve(r: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve the upper-triangular system r y = rhs (the rotated Hessenberg matrix)."""
+    from scipy.linalg import solve_triangular
 
-
-class _KrylovBlock:
-    """The block Krylov space of one group of columns and its least-squares solution.
-
-    The basis vectors are the rows of ``vecs`` (iteration-major: the memory touched is the
-    vectors made so far); the block Arnoldi relation A V_j = V_{j+1} H_j is kept in ``hess``.
-    Each new block is orthonormalised by a QR factorisation with column pivoting, and the
-    directions whose norm after the orthogonalisation is below ``DROP`` times the tolerance
-    (relative to |A v|) are dropped: the Krylov space is invariant there to within far less than
-    the tolerance (an eigenvector, or two columns that share their directions), so the block
-    shrinks instead of multiplying noise.
-    """
-
-    def __init__(self, b: np.ndarray, cols: np.ndarray, tol: float, norms: np.ndarray, k: int):
-        self.cols, self.tol, self.norms = cols, float(tol), norms[cols]
-        self.done = False
-        m = cols.size
-        n = b.shape[0]
-        # np.empty: only the part written is ever read (and touched: calloc'd zeros may be
-        # memset when the allocator serves them from its heap)
-        self.vecs = np.empty(((k + 1) * m, n), dtype=b.dtype)
-        self.hess = np.empty(((k + 1) * m, k * m), dtype=b.dtype)
-        # each column scaled to unit norm first: a direction is dropped only if it is negligible in
-        # every column against that column's own norm
-        q, r = self._orthonormal(b[:, cols].T / self.norms[:, None], 1.0)
-        self.r0 = r * self.norms  # b = V_0^T r0
-        self.rows = q.shape[0]  # basis vectors so far
-        self.used = 0  # of them, multiplied by the matrix (the columns of hess)
-        self.vecs[: self.rows] = q
-        self.size = q.shape[0]
-        self.residuals = np.ones(m)
-        self.y = None
-
-    def _orthonormal(self, w: np.ndarray, scale: float) -> tuple[np.ndarray, np.ndarray]:
-        """Rows q (t, n) orthonormal and r (t, p) with w = r^T q to within the dropped part: a QR
-        factorisation of w^T, then the SVD of its small triangle (rank revealing), the singular
-        directions below ``DROP`` x tolerance x ``scale`` dropped."""
-        # w^T is Fortran-ordered (w C-ordered): LAPACK works on it in place
-        q, r = scipy.linalg.qr(w.T, mode="economic", overwrite_a=True, check_finite=False)
-        u, sv, vh = np.linalg.svd(r)
-        keep = int(np.count_nonzero(sv > DROP * self.tol * scale))
-        return np.ascontiguousarray((q @ u[:, :keep]).T), sv[:keep, None] * vh[:keep]
-
-    def current(self) -> np.ndarray:
-        """The newest basis vectors (size, n), to multiply by the matrix."""
-        return self.vecs[self.rows - self.size: self.rows]
-
-    def extend(self, w: np.ndarray) -> None:
-        """Add the product ``w`` = A @ current() to the basis and update the residuals."""
-        scale = float(np.linalg.norm(w, axis=1).max())
-        c0, p = self.used, self.size
-        v = self.vecs[: self.rows]
-        h_new = np.zeros((self.rows, p), dtype=w.dtype)
-        for _ in range(2):  # classical Gram-Schmidt, twice (matrix products)
-            h = (v @ w.conj().T).conj()  # h[i, c] = <v_i, w_c>
-            w = w - h.T @ v
-            h_new += h
-        q, r = self._orthonormal(w, max(scale, 1e-300))
-        t = q.shape[0]
-        self.hess[: self.rows, c0:c0 + p] = h_new
-        self.hess[self.rows:self.rows + t, :c0] = 0.0  # block upper Hessenberg
-        self.hess[self.rows:self.rows + t, c0:c0 + p] = r
-        self.vecs[self.rows:self.rows + t] = q
-        self.used += p
-        self.rows += t
-        self.size = t
-        # least squares min |E_1 r0 - H y| for every column at once
-        h_bar = self.hess[: self.rows, : self.used]
-        g = np.zeros((self.rows, self.cols.size), dtype=h_bar.dtype)
-        g[: self.r0.shape[0]] = self.r0
-        # by a QR factorisation (h_bar has full column rank: its subdiagonal blocks are the
-        # triangles of the kept directions)
-        q, r = scipy.linalg.qr(h_bar, mode="economic", check_finite=False)
-        self.y = scipy.linalg.solve_triangular(r, q.conj().T @ g, check_finite=False)
-        self.residuals = np.linalg.norm(g - h_bar @ self.y, axis=0) / self.norms
-
-    def converged(self) -> bool:
-        return bool(np.all(self.residuals <= self.tol))
-
-    def solution(self) -> np.ndarray:
-        """x (n, m) of the columns from the last least-squares solution."""
-        return self.vecs[: self.used].T @ self.y
+    return solve_triangular(r, rhs, lower=False, check_finite=False)
