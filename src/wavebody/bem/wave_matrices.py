@@ -24,7 +24,7 @@ from wavebody.green.finite_depth import finite_depth_term, prepare_finite_depth
 from wavebody.green.infinite_depth import wave_term, wave_terms
 
 FOUR_PI = 4.0 * np.pi
-#: -1 / 4 pi (a product: a complex divided by a float is a complex division in numba)
+#: -1 / 4 pi, the factor of the bracket
 M_INV_4PI = -1.0 / FOUR_PI
 #: side of the square tiles of the pair-symmetric assembly (entries)
 TILE = 32
@@ -185,7 +185,9 @@ def _centroid_pair_from(ri, j, rj, i, val, d_r, d_z, d_zeta, fpoints, fnormals, 
 
 @njit(cache=True, inline="always")
 def _is_centroid_pair(ri, j, i, k, fpoints, centers, radii):
-    """Both entries (ri, j) and (rj, i) of a pair take the centroid rule (see :func:`_entry`)."""
+    """Both entries of the pair of (ri, j) take the centroid rule (see :func:`_entry`): the
+    collocation point of row ``ri`` against panel j, and its partner, row rj against panel i
+    (the same distance to the image, the larger of the two panel radii)."""
     rmax = max(radii[i], radii[j])
     d_img = np.sqrt((fpoints[ri, 0] - centers[j, 0]) ** 2 + (fpoints[ri, 1] - centers[j, 1]) ** 2
                     + (fpoints[ri, 2] + centers[j, 2]) ** 2)
