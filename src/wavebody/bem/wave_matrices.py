@@ -54,14 +54,13 @@ def _kernel(rh, zi, qz, k, finite, tab, ftab):
     big_x = k * rh
     big_y = -k * (zi + qz)
     f, fx = wave_term(big_x, big_y, tab[0], tab[1], tab[2], tab[3])
-    return _deep_parts(k, big_x, big_y, f, fx)
+    return _deep_parts(k, np.sqrt(big_x * big_x + big_y * big_y), f, fx)
 
 
 @njit(cache=True, inline="always")
-def _deep_parts(k, big_x, big_y, f, fx):
+def _deep_parts(k, r0, f, fx):
     """The deep-water bracket's wave part (value, d/dR, d/dz, d/dzeta) from F and F_X at
-    X = K R, Y = -K (z + zeta)."""
-    r0 = np.sqrt(big_x * big_x + big_y * big_y)
+    X = K R, Y = -K (z + zeta), with ``r0`` = sqrt(X^2 + Y^2)."""
     d_v = 2.0 * k * k * (f + 1.0 / r0)  # d/dz = d/dzeta of F(X, -K(z + zeta))
     return 2.0 * k * f + 0.0j, 2.0 * k * k * fx + 0.0j, d_v + 0.0j, d_v + 0.0j
 
@@ -164,16 +163,15 @@ def _centroid_pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, 
     dy = fpoints[ri, 1] - centers[j, 1]
     rh = np.sqrt(dx * dx + dy * dy)
     val, d_r, d_z, d_zeta = _kernel(rh, fpoints[ri, 2], centers[j, 2], k, finite, tab, ftab)
-    return _centroid_pair_from(ri, j, rj, i, val, d_r, d_z, d_zeta, fpoints, fnormals, centers, normals, areas,
-                               want_d)
+    return _centroid_pair_from(ri, j, rj, i, dx, dy, rh, val, d_r, d_z, d_zeta, fpoints, fnormals, centers, normals,
+                               areas, want_d)
 
 
 @njit(cache=True, inline="always")
-def _centroid_pair_from(ri, j, rj, i, val, d_r, d_z, d_zeta, fpoints, fnormals, centers, normals, areas, want_d):
-    """:func:`_centroid_pair` from the kernel's (value, d/dR, d/dz, d/dzeta) of the pair (ri, j)."""
-    dx = fpoints[ri, 0] - centers[j, 0]
-    dy = fpoints[ri, 1] - centers[j, 1]
-    rh = np.sqrt(dx * dx + dy * dy)
+def _centroid_pair_from(ri, j, rj, i, dx, dy, rh, val, d_r, d_z, d_zeta, fpoints, fnormals, centers, normals, areas,
+                        want_d):
+    """:func:`_centroid_pair` from the horizontal offset (dx, dy) of the pair (ri, j), its length
+    ``rh`` and the kernel's (value, d/dR, d/dz, d/dzeta) there."""
     x_ij = _normal_part(dx, dy, rh, d_r, d_z, d_zeta, fnormals[ri, 0], fnormals[ri, 1], fnormals[ri, 2],
                         normals[j, 0], normals[j, 1], normals[j, 2], want_d)
     ex = fpoints[rj, 0] - centers[i, 0]
@@ -372,11 +370,12 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
             s_ji = np.zeros((0 if store_s else j_end - j0, i_end - i0), dtype=np.complex128)
             # deep water: a row's centroid pairs go through the batched kernel (wave_terms)
             cols = np.empty(TILE, dtype=np.int64)
+            brh = np.empty(TILE)
             bx = np.empty(TILE)
             by = np.empty(TILE)
             bf = np.empty(TILE, dtype=np.complex128)
             bfx = np.empty(TILE, dtype=np.complex128)
-            work = np.empty((2, TILE))
+            work = np.empty((3, TILE))
             patch = np.empty(TILE, dtype=np.int64)
             for i in range(i0, i_end):
                 j_start = j0
@@ -396,7 +395,8 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                         dx = fpoints[i, 0] - centers[j, 0]
                         dy = fpoints[i, 1] - centers[j, 1]
                         cols[nb] = j
-                        bx[nb] = k * np.sqrt(dx * dx + dy * dy)
+                        brh[nb] = np.sqrt(dx * dx + dy * dy)
+                        bx[nb] = k * brh[nb]
                         by[nb] = -k * (fpoints[i, 2] + centers[j, 2])
                         nb += 1
                         continue
@@ -409,9 +409,10 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                     wave_terms(bx, by, nb, bf, bfx, work, patch, tab[0], tab[1], tab[2], tab[3])
                     for q in range(nb):
                         j = cols[q]
-                        val, d_r, d_z, d_zeta = _deep_parts(k, bx[q], by[q], bf[q], bfx[q])
-                        w_ij, y_ij, w_ji, y_ji = _centroid_pair_from(i, j, j, i, val, d_r, d_z, d_zeta, fpoints,
-                                                                     fnormals, centers, normals, areas, want_d)
+                        val, d_r, d_z, d_zeta = _deep_parts(k, work[2, q], bf[q], bfx[q])
+                        w_ij, y_ij, w_ji, y_ji = _centroid_pair_from(
+                            i, j, j, i, fpoints[i, 0] - centers[j, 0], fpoints[i, 1] - centers[j, 1], brh[q], val,
+                            d_r, d_z, d_zeta, fpoints, fnormals, centers, normals, areas, want_d)
                         v_ij, x_ij, v_ji, x_ji = _with_rankine(i, j, j, i, w_ij, y_ij, w_ji, y_ji, s_rankine,
                                                                x_rankine)
                         _put_tile_pair(i, j, i0, j0, bi == bj, store_s, v_ij, x_ij, v_ji, x_ji, s_out, x_out,

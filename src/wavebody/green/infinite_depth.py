@@ -319,8 +319,9 @@ def wave_terms(X, Y, m, F, FX, work, patch, meta, lut, rings, coef):
         Number of entries.
     F, FX : (>= m,) complex
         Outputs.
-    work : (2, >= m) float
-        Scratch.
+    work : (3, >= m) float
+        Scratch; on return ``work[2, :m]`` holds :math:`R_0 = \sqrt{X^2 + Y^2}` (the caller's
+        derivatives need it too).
     patch : (>= m,) int64
         Scratch.
     meta, lut, rings, coef : ndarray
@@ -328,6 +329,7 @@ def wave_terms(X, Y, m, F, FX, work, patch, meta, lut, rings, coef):
     """
     for k in range(m):
         R0 = math.sqrt(X[k] * X[k] + Y[k] * Y[k])
+        work[2, k] = R0
         if R0 < meta[1]:
             patch[k], work[0, k], work[1, k] = _table_coordinates(X[k], Y[k], R0, meta, lut, rings)
         else:
@@ -336,7 +338,7 @@ def wave_terms(X, Y, m, F, FX, work, patch, meta, lut, rings, coef):
         if patch[k] >= 0:
             work[0, k], work[1, k] = _cheb2_pair(coef, patch[k], work[0, k], work[1, k])
     for k in range(m):
-        R0 = math.sqrt(X[k] * X[k] + Y[k] * Y[k])
+        R0 = work[2, k]
         if patch[k] >= 0:
             F[k], FX[k] = _near_field(X[k], Y[k], R0, work[0, k], work[1, k])
         else:
