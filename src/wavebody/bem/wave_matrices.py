@@ -250,8 +250,12 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
     rot = int(rotation_order)
     if rot and fpoints.shape[0] != (rot - 1) * centers.shape[0]:
         raise ValueError(f"rotation_order = {rot}: expected {(rot - 1) * centers.shape[0]} field points")
-    s_out, x_out = _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                                   s_rankine, x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc, rot)
+    # the outputs allocated by numpy, which asks the kernel for huge pages for large arrays (numba's
+    # allocator does not): fewer page faults and TLB misses as the tiles write their transposes
+    s_out = np.empty((m, centers.shape[0]) if store_s else (0, 0), dtype=np.complex128)
+    x_out = np.empty((m, centers.shape[0]), dtype=np.complex128)
+    _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
+                    x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc, rot, s_out, x_out)
     return (s_out if store_s else acc.sum(axis=0)), x_out
 
 
@@ -284,20 +288,20 @@ def _pair_values(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, ra
 
 
 @njit(cache=True, inline="always")
-def _put_tile_pair(i, j, i0, j0, diagonal, store_s, v_ij, x_ij, v_ji, x_ji, s_out, x_out, s_ij, s_ji):
-    """Store the entries (i, j) and (j, i) of a pair-symmetric tile: X in ``x_out``; S in ``s_out``
-    or in the tile's buffers ``s_ij`` (rows of the tile) and ``s_ji`` (its transpose; a diagonal
-    tile holds both triangles in ``s_ij``)."""
+def _put_tile_pair(i, j, i0, j0, diagonal, v_ij, x_ij, v_ji, x_ji, x_out, s_ij, s_ji, x_ji_tile):
+    """Store the entries (i, j) and (j, i) of a pair-symmetric tile: X_ij in ``x_out`` (along its
+    row), X_ji in the tile's transpose buffer ``x_ji_tile`` (copied out row by row when the tile is
+    done: written directly, consecutive entries would be a row of ``x_out`` apart, each on its own
+    page); S in the tile's buffers ``s_ij`` (rows of the tile) and ``s_ji`` (its transpose). A
+    diagonal tile holds both triangles in ``s_ij`` and writes X_ji directly (its rows are the
+    tile's own)."""
     x_out[i, j] = x_ij
-    x_out[j, i] = x_ji
-    if store_s:
-        s_out[i, j] = v_ij
-        s_out[j, i] = v_ji
-    elif diagonal:
-        s_ij[i - i0, j - j0] = v_ij
+    s_ij[i - i0, j - j0] = v_ij
+    if diagonal:
+        x_out[j, i] = x_ji
         s_ij[j - i0, i - j0] = v_ji
     else:
-        s_ij[i - i0, j - j0] = v_ij
+        x_ji_tile[j - j0, i - i0] = x_ji
         s_ji[j - j0, i - i0] = v_ji
 
 
@@ -315,13 +319,12 @@ def _pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, co
 
 @njit(cache=True, parallel=True)
 def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
-                    x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc, rotation_order):
-    """:func:`wave_influence` (``vn`` with no columns: store S; else accumulate S @ vn in ``acc``)."""
+                    x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc, rotation_order, s_out, x_out):
+    """:func:`wave_influence` into ``s_out`` and ``x_out`` (``vn`` with no columns: store S; else
+    accumulate S @ vn in ``acc``)."""
     m = fpoints.shape[0]
     n = centers.shape[0]
     store_s = vn.shape[1] == 0
-    s_out = np.empty((m, n) if store_s else (0, 0), dtype=np.complex128)
-    x_out = np.empty((m, n), dtype=np.complex128)
     if rotation_order >= 2:
         # tasks (p, i), p = 1 ... n_rot // 2: row i of rotation p against every column j, paired with
         # row j of rotation n_rot - p against column i (rotation n_rot / 2 is its own partner)
@@ -344,7 +347,7 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                 _pair(ri, j, (q - 1) * n + j, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
                       qpoints, qweights, s_rankine, x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn,
                       store_s, tid)
-        return s_out, x_out
+        return
     if pair_symmetric and m == n:
         # tiles (I, J), I <= J, of TILE x TILE entries: entry (i, j) and its transpose (j, i) are
         # written in the same tile, so both stay in cache (a column of an N x N array is N pages)
@@ -364,10 +367,11 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
             j0 = bj * TILE
             i_end = min(n, i0 + TILE)
             j_end = min(n, j0 + TILE)
-            # S of the tile (rows I, columns J) and of its transpose (rows J, columns I), kept for
-            # the products with vn below when S itself is not stored
-            s_ij = np.zeros((0 if store_s else i_end - i0, j_end - j0), dtype=np.complex128)
-            s_ji = np.zeros((0 if store_s else j_end - j0, i_end - i0), dtype=np.complex128)
+            # S of the tile (rows I, columns J) and of its transpose (rows J, columns I), stored or
+            # multiplied by vn when the tile is done; X of the transpose likewise (see _put_tile_pair)
+            s_ij = np.empty((i_end - i0, j_end - j0), dtype=np.complex128)
+            s_ji = np.empty((j_end - j0, i_end - i0), dtype=np.complex128)
+            x_ji_tile = np.empty((j_end - j0, i_end - i0), dtype=np.complex128)
             # deep water: a row's centroid pairs go through the batched kernel (wave_terms)
             cols = np.empty(TILE, dtype=np.int64)
             brh = np.empty(TILE)
@@ -382,11 +386,7 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                 if bi == bj:
                     ws, wx = _entry(i, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
                                     qpoints, qweights, want_d, finite, tab, ftab)
-                    value = (s_rankine[i, i] + ws) * M_INV_4PI
-                    if store_s:
-                        s_out[i, i] = value
-                    else:
-                        s_ij[i - i0, i - j0] = value
+                    s_ij[i - i0, i - j0] = (s_rankine[i, i] + ws) * M_INV_4PI
                     x_out[i, i] = (x_rankine[i, i] + wx) * M_INV_4PI
                     j_start = i + 1
                 nb = 0
@@ -403,8 +403,7 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                     v_ij, x_ij, v_ji, x_ji = _pair_values(i, j, j, i, k, fpoints, fnormals, centers, normals, areas,
                                                           radii, corners, qpoints, qweights, s_rankine, x_rankine,
                                                           want_d, finite, tab, ftab)
-                    _put_tile_pair(i, j, i0, j0, bi == bj, store_s, v_ij, x_ij, v_ji, x_ji, s_out, x_out, s_ij,
-                                   s_ji)
+                    _put_tile_pair(i, j, i0, j0, bi == bj, v_ij, x_ij, v_ji, x_ji, x_out, s_ij, s_ji, x_ji_tile)
                 if nb > 0:
                     wave_terms(bx, by, nb, bf, bfx, work, patch, tab[0], tab[1], tab[2], tab[3])
                     for q in range(nb):
@@ -415,14 +414,20 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                             d_r, d_z, d_zeta, fpoints, fnormals, centers, normals, areas, want_d)
                         v_ij, x_ij, v_ji, x_ji = _with_rankine(i, j, j, i, w_ij, y_ij, w_ji, y_ji, s_rankine,
                                                                x_rankine)
-                        _put_tile_pair(i, j, i0, j0, bi == bj, store_s, v_ij, x_ij, v_ji, x_ji, s_out, x_out,
-                                       s_ij, s_ji)
-            if not store_s:
+                        _put_tile_pair(i, j, i0, j0, bi == bj, v_ij, x_ij, v_ji, x_ji, x_out, s_ij, s_ji,
+                                       x_ji_tile)
+            if bi != bj:
+                x_out[j0:j_end, i0:i_end] = x_ji_tile
+            if store_s:
+                s_out[i0:i_end, j0:j_end] = s_ij
+                if bi != bj:
+                    s_out[j0:j_end, i0:i_end] = s_ji
+            else:
                 # this tile's part of S @ vn by BLAS (a diagonal tile holds both triangles)
                 acc[tid, i0:i_end] += np.dot(s_ij, vn[j0:j_end])
                 if bi != bj:
                     acc[tid, j0:j_end] += np.dot(s_ji, vn[i0:i_end])
-        return s_out, x_out
+        return
     for i in prange(m):
         tid = numba.get_thread_id()
         xi = fpoints[i, 0]
@@ -440,4 +445,3 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                                 qweights, want_d, finite, tab, ftab)
             _store(s_out, acc, vn, store_s, tid, i, j, (s_rankine[i, j] + ws) * M_INV_4PI)
             x_out[i, j] = (x_rankine[i, j] + wx) * M_INV_4PI
-    return s_out, x_out
