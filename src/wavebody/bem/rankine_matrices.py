@@ -61,7 +61,7 @@ def _rankine_kernel(fpoints, fnormals, centers, normals, corners, radii, qpoints
         niy = fnormals[i, 1]
         niz = fnormals[i, 2] * sz
         for j in range(n):
-            panel_integrals(px, py, pz, corners[j], normals[j], centers[j], radii[j], qpoints[j], qweights[j], out)
+            panel_integrals(px, py, pz, j, corners, normals, centers, radii, qpoints, qweights, out)
             if want_d:
                 xv = out[4]
             else:

@@ -43,48 +43,54 @@ def _solid_angle_triangle(ax, ay, az, bx, by, bz, cx, cy, cz):
     return -2.0 * np.arctan2(num, den)
 
 
-@njit(cache=True)
-def panel_integrals(px, py, pz, corners, normal, center, radius, qpoints, qweights, out):
-    """Integrals of 1/r over one flat panel seen from the point p.
+@njit(cache=True, inline="always")  # inlined in the assembly loop: half the time of a call per pair
+def panel_integrals(px, py, pz, j, corners, normals, centers, radii, qpoints, qweights, out):
+    """Integrals of 1/r over panel ``j`` of a mesh seen from the point p.
+
+    The panel is picked by its index in the mesh's arrays rather than passed as slices: a slice
+    made in a parallel loop updates the reference count of the whole array, one cache line that
+    the threads would then take from each other at every pair.
 
     Parameters
     ----------
     px, py, pz : float
         Field point (m).
-    corners : (4, 3) float array
+    j : int
+        Panel index.
+    corners : (n, 4, 3) float array
         Flat panel corners (a triangle repeats its third corner).
-    normal, center : (3,) float arrays
-        Unit normal and centroid of the panel.
-    radius : float
-        Largest centre-to-corner distance (m).
-    qpoints, qweights : (4, 3), (4,) float arrays
-        Gauss rule of the panel, used when p is far.
+    normals, centers : (n, 3) float arrays
+        Unit normals and centroids of the panels.
+    radii : (n,) float array
+        Largest centre-to-corner distance of each panel (m).
+    qpoints, qweights : (n, q, 3), (n, q) float arrays
+        Gauss rules of the panels, used when p is far.
     out : (5,) float array
         Receives [S, dS/dx, dS/dy, dS/dz, Omega] (units m, 1, 1, 1, sr).
     """
-    dx = px - center[0]
-    dy = py - center[1]
-    dz = pz - center[2]
+    dx = px - centers[j, 0]
+    dy = py - centers[j, 1]
+    dz = pz - centers[j, 2]
     dist2 = dx * dx + dy * dy + dz * dz
-    if dist2 > (EXACT_RADIUS_FACTOR * radius) ** 2:
+    if dist2 > (EXACT_RADIUS_FACTOR * radii[j]) ** 2:
         s = 0.0
         gx = 0.0
         gy = 0.0
         gz = 0.0
         om = 0.0
-        for q in range(qweights.shape[0]):
-            rx = px - qpoints[q, 0]
-            ry = py - qpoints[q, 1]
-            rz = pz - qpoints[q, 2]
+        for q in range(qweights.shape[1]):
+            rx = px - qpoints[j, q, 0]
+            ry = py - qpoints[j, q, 1]
+            rz = pz - qpoints[j, q, 2]
             r2 = rx * rx + ry * ry + rz * rz
             ir = 1.0 / np.sqrt(r2)
             ir3 = ir / r2
-            w = qweights[q]
+            w = qweights[j, q]
             s += w * ir
             gx -= w * rx * ir3
             gy -= w * ry * ir3
             gz -= w * rz * ir3
-            om += w * (normal[0] * rx + normal[1] * ry + normal[2] * rz) * ir3
+            om += w * (normals[j, 0] * rx + normals[j, 1] * ry + normals[j, 2] * rz) * ir3
         out[0] = s
         out[1] = gx
         out[2] = gy
@@ -92,25 +98,26 @@ def panel_integrals(px, py, pz, corners, normal, center, radius, qpoints, qweigh
         out[4] = om
         return
 
-    nx = normal[0]
-    ny = normal[1]
-    nz = normal[2]
+    nx = normals[j, 0]
+    ny = normals[j, 1]
+    nz = normals[j, 2]
     z = nx * dx + ny * dy + nz * dz
     s = 0.0
     gx = 0.0
     gy = 0.0
     gz = 0.0
     nv = 4
-    if corners[3, 0] == corners[2, 0] and corners[3, 1] == corners[2, 1] and corners[3, 2] == corners[2, 2]:
+    if (corners[j, 3, 0] == corners[j, 2, 0] and corners[j, 3, 1] == corners[j, 2, 1]
+            and corners[j, 3, 2] == corners[j, 2, 2]):
         nv = 3
     for k in range(nv):
         k1 = (k + 1) % nv
-        ax = corners[k, 0]
-        ay = corners[k, 1]
-        az = corners[k, 2]
-        ex = corners[k1, 0] - ax
-        ey = corners[k1, 1] - ay
-        ez = corners[k1, 2] - az
+        ax = corners[j, k, 0]
+        ay = corners[j, k, 1]
+        az = corners[j, k, 2]
+        ex = corners[j, k1, 0] - ax
+        ey = corners[j, k1, 1] - ay
+        ez = corners[j, k1, 2] - az
         sl = np.sqrt(ex * ex + ey * ey + ez * ez)
         if sl == 0.0:
             continue
@@ -124,9 +131,9 @@ def panel_integrals(px, py, pz, corners, normal, center, radius, qpoints, qweigh
         rax = ax - px
         ray = ay - py
         raz = az - pz
-        rbx = corners[k1, 0] - px
-        rby = corners[k1, 1] - py
-        rbz = corners[k1, 2] - pz
+        rbx = corners[j, k1, 0] - px
+        rby = corners[j, k1, 1] - py
+        rbz = corners[j, k1, 2] - pz
         ra = np.sqrt(rax * rax + ray * ray + raz * raz)
         rb = np.sqrt(rbx * rbx + rby * rby + rbz * rbz)
         num = ra + rb + sl
@@ -140,15 +147,15 @@ def panel_integrals(px, py, pz, corners, normal, center, radius, qpoints, qweigh
         gy -= my * lk
         gz -= mz * lk
     om = 0.0
-    if abs(z) > 1e-12 * radius:
-        r0x = corners[0, 0] - px
-        r0y = corners[0, 1] - py
-        r0z = corners[0, 2] - pz
+    if abs(z) > 1e-12 * radii[j]:
+        r0x = corners[j, 0, 0] - px
+        r0y = corners[j, 0, 1] - py
+        r0z = corners[j, 0, 2] - pz
         for k in range(1, nv - 1):
             om += _solid_angle_triangle(
                 r0x, r0y, r0z,
-                corners[k, 0] - px, corners[k, 1] - py, corners[k, 2] - pz,
-                corners[k + 1, 0] - px, corners[k + 1, 1] - py, corners[k + 1, 2] - pz,
+                corners[j, k, 0] - px, corners[j, k, 1] - py, corners[j, k, 2] - pz,
+                corners[j, k + 1, 0] - px, corners[j, k + 1, 1] - py, corners[j, k + 1, 2] - pz,
             )
     s -= z * om
     gx -= nx * om
@@ -166,9 +173,9 @@ def panel_integrals_py(point, corners, normal, center, radius, qpoints, qweights
     out = np.empty(5)
     p = np.asarray(point, dtype=float)
     panel_integrals(
-        p[0], p[1], p[2],
-        np.ascontiguousarray(corners, dtype=float), np.ascontiguousarray(normal, dtype=float),
-        np.ascontiguousarray(center, dtype=float), float(radius),
-        np.ascontiguousarray(qpoints, dtype=float), np.ascontiguousarray(qweights, dtype=float), out,
+        p[0], p[1], p[2], 0,
+        np.ascontiguousarray(corners, dtype=float)[None], np.ascontiguousarray(normal, dtype=float)[None],
+        np.ascontiguousarray(center, dtype=float)[None], np.array([float(radius)]),
+        np.ascontiguousarray(qpoints, dtype=float)[None], np.ascontiguousarray(qweights, dtype=float)[None], out,
     )
     return out
