@@ -137,6 +137,8 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
         reached = resid <= tols[idx]
         # an invariant Krylov space (beta = 0) without the tolerance: the matrix is singular there
         stop = reached | (beta == 0.0)
+        if not np.all(np.isfinite(resid)):  # a non-finite matrix entry: hand everything to the caller
+            break
         for c_local in np.flatnonzero(reached):
             y = _upper_solve(hess[c_local, : it + 1, : it + 1], g[c_local, : it + 1])
             x[:, idx[c_local]] = basis[: it + 1, c_local].T @ y

@@ -101,9 +101,10 @@ def _first_bad(values: np.ndarray) -> str:
     return f"{int(bad.sum())} of {values.size} entries are non-finite (nan or inf), the first at {where}"
 
 
-def _check_finite(a: np.ndarray, b: np.ndarray, where: str) -> None:
-    """Refuse a system whose matrix or right-hand side holds NaN or inf, naming the first entry."""
-    if not np.all(np.isfinite(a)):
+def _check_finite(a: np.ndarray | None, b: np.ndarray, where: str) -> None:
+    """Refuse a system whose matrix (unless None) or right-hand side holds NaN or inf, naming the
+    first entry."""
+    if a is not None and not np.all(np.isfinite(a)):
         raise SolverError(f"{where}: the influence matrix has non-finite entries: {_first_bad(a)}")
     if not np.all(np.isfinite(b)):
         raise SolverError(f"{where}: the right-hand side has non-finite entries: {_first_bad(b)}")
@@ -328,7 +329,10 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
     from wavebody.bem.iterative import gmres
 
     where = label or "linear solve"
-    _check_finite(a, b, where)
+    # the right-hand sides only: a non-finite matrix entry makes every residual NaN from the first
+    # product on, GMRES stops there and the LU below refuses the matrix, naming the entry (a scan
+    # of the N x N matrix here would cost a few per cent of the frequency)
+    _check_finite(None, b, where)
     cols = b.reshape(n, -1)
     # one GMRES iteration costs about 8 N^2 flops per running column, the LU 8/3 N^3: past about
     # N / 3 column products the LU is cheaper, so GMRES stops as soon as its convergence rate

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wavebody.bem import linear
+from wavebody.bem import iterative, linear
 from wavebody.bem.iterative import gmres
 from wavebody.bem.linear import solve_system
 from wavebody.errors import SolverError
@@ -105,6 +105,21 @@ def test_singular_and_non_finite_systems_are_refused_on_the_gmres_path(monkeypat
     b[3, 0] = np.nan
     with pytest.raises(SolverError, match="right-hand side has non-finite entries"):
         solve_system(np.eye(40, dtype=complex), b, method="gmres")
+    # a non-finite matrix entry: GMRES stops at the first product, the LU names the entry
+    a = np.eye(40, dtype=complex)
+    a[5, 7] = np.inf
+    spent = []
+    real_gmres = iterative.gmres
+
+    def spy(*args, **kwargs):
+        out = real_gmres(*args, **kwargs)
+        spent.append(out[2])
+        return out
+
+    monkeypatch.setattr("wavebody.bem.iterative.gmres", spy)
+    with pytest.raises(SolverError, match=r"omega = 2 rad/s: the influence matrix has non-finite entries.*\(5, 7\)"):
+        solve_system(a, np.ones((40, 2), dtype=complex), method="gmres", label="omega = 2 rad/s")
+    assert spent == [1]
     with pytest.raises(SolverError, match="linear solver 'cholesky' unknown"):
         solve_system(np.eye(3), np.ones(3), method="cholesky")
 
