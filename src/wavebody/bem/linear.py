@@ -340,8 +340,10 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
     budget = GMRES_BUDGET * n
     if method == "auto" and (budget < MIN_ITERATIONS * cols.shape[1] or (memory is not None and memory.get(n) == "lu")):
         return lu(b)
-    x, ok, iterations = gmres(a, cols, tol=rtol, max_iter=MAX_ITERATIONS, shift=shift, predict=method == "auto",
-                              budget=budget if method == "auto" else None)
+    # a non-finite matrix entry is reported by the LU below, not as numpy's warnings on the way there
+    with np.errstate(invalid="ignore", over="ignore"):
+        x, ok, iterations = gmres(a, cols, tol=rtol, max_iter=MAX_ITERATIONS, shift=shift,
+                                  predict=method == "auto", budget=budget if method == "auto" else None)
     logger.debug("%s: GMRES, %d unknowns, %d right-hand sides, %d iterations", where, n, cols.shape[1], iterations)
     if not ok.all() or not np.all(np.isfinite(x)):
         bad = np.flatnonzero(~ok | ~np.all(np.isfinite(x), axis=0))
