@@ -712,9 +712,12 @@ def _make_triple(width):
 
         ``buf[os + i]`` holds :math:`T_i(s)` (rows ``i < nr``) and
         ``buf[ov + j]`` :math:`T_j(t)` (``j < width``, rows zero padded).
-        Rows are accumulated into ``acc`` (3 x width, no horizontal sums),
-        then dotted with :math:`T_j(t)`.  Re-association is allowed (the
-        series are well conditioned, :math:`|T| \le 1`).
+        Each row is dotted with :math:`T_j(t)` (vectorised), the rows summed
+        with the weights :math:`T_i(s)`; ``acc`` is not used. Accumulating
+        the rows column by column instead (as the deep-water table does) is
+        slower here: 3 x 32 accumulators do not stay in registers (1950
+        against 1380 ns per evaluation, one core). Re-association is allowed
+        (the series are well conditioned, :math:`|T| \le 1`).
         """
         r0 = 0.0
         r1 = 0.0
