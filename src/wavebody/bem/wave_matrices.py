@@ -379,7 +379,7 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
             by = np.empty(TILE)
             bf = np.empty(TILE, dtype=np.complex128)
             bfx = np.empty(TILE, dtype=np.complex128)
-            work = np.empty((3, TILE))
+            work = np.empty((5, TILE))
             patch = np.empty(TILE, dtype=np.int64)
             for i in range(i0, i_end):
                 j_start = j0

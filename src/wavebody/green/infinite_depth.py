@@ -101,7 +101,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import carray, njit, prange
 
-from wavebody.green.bessel import j0j1, jy01
+from wavebody.green.bessel import j0j1, j0j1_batch, jy01
 from wavebody.green.chebyshev import chebyshev_values as _cheb_fill, stack_buffer as _stack_buffer
 
 __all__ = ["DeepWaterTable", "load_deep_water_table", "wave_term", "wave_term_arrays", "wave_terms"]
@@ -251,9 +251,15 @@ def _table_coordinates(X, Y, R0, meta, lut, rings):
 @njit(inline="always", **_JIT)
 def _near_field(X, Y, R0, q, qx):
     r"""F and F_X for R0 < R_big from the table's smooth parts ``q`` = Q and ``qx`` = Q_X."""
+    bj0, bj1 = j0j1(X)
+    return _near_field_from(X, Y, R0, q, qx, bj0, bj1)
+
+
+@njit(inline="always", **_JIT)
+def _near_field_from(X, Y, R0, q, qx, bj0, bj1):
+    r""":func:`_near_field` with :math:`J_0(X)` and :math:`J_1(X)` given."""
     yr = Y + R0
     ey = math.exp(-Y)
-    bj0, bj1 = j0j1(X)
     lg = math.log(yr)
     p = q - ey * bj0 * lg
     px = qx + ey * (bj1 * lg - bj0 * X / (R0 * yr))
@@ -310,8 +316,9 @@ def wave_term(X, Y, meta, lut, rings, coef):
 def wave_terms(X, Y, m, F, FX, work, patch, meta, lut, rings, coef):
     r""":func:`wave_term` of the first ``m`` entries of ``X`` and ``Y``, into ``F[:m]`` and ``FX[:m]``.
 
-    The same values as ``m`` calls of :func:`wave_term`, in three passes over the batch (table
-    coordinates; patch sums; Bessel functions, exponential and logarithm): the passes have no
+    The same values as ``m`` calls of :func:`wave_term`, in four passes over the batch (table
+    coordinates; patch sums; the Bessel functions, vectorised across the entries by
+    :func:`~wavebody.green.bessel.j0j1_batch`; exponential and logarithm): the passes have no
     dependence from one entry to the next, so the processor overlaps the long chains of
     consecutive entries (a patch sum is a chain of dependent multiply-adds), which one call per
     entry does not allow. About 1.3 x fewer cycles per evaluation in the assembly loop.
@@ -324,7 +331,7 @@ def wave_terms(X, Y, m, F, FX, work, patch, meta, lut, rings, coef):
         Number of entries.
     F, FX : (>= m,) complex
         Outputs.
-    work : (3, >= m) float
+    work : (5, >= m) float
         Scratch; on return ``work[2, :m]`` holds :math:`R_0 = \sqrt{X^2 + Y^2}` (the caller's
         derivatives need it too).
     patch : (>= m,) int64
@@ -342,10 +349,13 @@ def wave_terms(X, Y, m, F, FX, work, patch, meta, lut, rings, coef):
     for k in range(m):
         if patch[k] >= 0:
             work[0, k], work[1, k] = _cheb2_pair(coef, patch[k], work[0, k], work[1, k])
+    j0s = work[3]
+    j1s = work[4]
+    j0j1_batch(X, m, j0s, j1s)
     for k in range(m):
         R0 = work[2, k]
         if patch[k] >= 0:
-            F[k], FX[k] = _near_field(X[k], Y[k], R0, work[0, k], work[1, k])
+            F[k], FX[k] = _near_field_from(X[k], Y[k], R0, work[0, k], work[1, k], j0s[k], j1s[k])
         else:
             F[k], FX[k] = _far_field_term(X[k], Y[k], R0)
 

@@ -60,3 +60,19 @@ def test_j0j1_arrays_against_scipy():
     assert a.shape == x.shape and b.shape == x.shape
     assert np.abs(a - sp.j0(x)).max() < 1e-14
     assert np.abs(b - sp.j1(x)).max() < 1e-14
+
+
+def test_batch_equals_the_pair_function_bit_for_bit():
+    # both branches (x <= 8 by the vectorised series, x > 8 again by j0j1), the boundary, the
+    # origin; only the first m entries are written
+    rng = np.random.default_rng(7)
+    x = np.concatenate([[0.0, 8.0, np.nextafter(8.0, 9.0), 1e-300, 200.0], rng.uniform(0, 12, 60)])
+    m = x.size - 4
+    out0 = np.full(x.size, -7.0)
+    out1 = np.full(x.size, -7.0)
+    bessel.j0j1_batch(x, m, out0, out1)
+    for k in range(m):
+        assert (out0[k], out1[k]) == bessel.j0j1(x[k]), k
+    assert np.all(out0[m:] == -7.0) and np.all(out1[m:] == -7.0)
+    np.testing.assert_allclose(out0[:m], sp.j0(x[:m]), rtol=0, atol=3e-15)
+    np.testing.assert_allclose(out1[:m], sp.j1(x[:m]), rtol=0, atol=3e-15)

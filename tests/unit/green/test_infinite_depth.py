@@ -207,7 +207,7 @@ def test_the_batched_kernel_equals_the_scalar_one(table):
     m = X.size - 3
     F = np.zeros(X.size, dtype=complex)
     FX = np.zeros(X.size, dtype=complex)
-    wave_terms(X, Y, m, F, FX, np.empty((3, X.size)), np.empty(X.size, dtype=np.int64), *table)
+    wave_terms(X, Y, m, F, FX, np.empty((5, X.size)), np.empty(X.size, dtype=np.int64), *table)
     for k in range(m):
         f, fx = wave_term(X[k], Y[k], *table)
         assert f == F[k] and fx == FX[k], k
