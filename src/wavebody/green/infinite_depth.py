@@ -162,7 +162,14 @@ ROW_WIDTH = 12
 
 
 def _padded_rows(coef: np.ndarray) -> np.ndarray:
-    """``coef`` (patches, 2, n, n) with each row zero padded to :data:`ROW_WIDTH` columns."""
+    """``coef`` (patches, 2, n, n) with each row zero padded to :data:`ROW_WIDTH` columns.
+
+    :func:`_cheb2_pair` sums the total-degree triangle of n = 11 (i + j <= 10) only: a table of
+    another degree, or with entries outside the triangle, is refused here."""
+    i, j = np.indices(coef.shape[2:])
+    if coef.shape[1:] != (2, 11, 11) or np.any(coef[:, :, i + j >= 11] != 0.0):
+        raise ValueError(f"deep-water table: expected the coefficients of total degree 10, shape (patches, 2, 11, 11) "
+                         f"with zeros for i + j >= 11, got shape {coef.shape}")
     out = np.zeros(coef.shape[:3] + (ROW_WIDTH,))
     out[..., : coef.shape[3]] = coef
     return out
@@ -172,25 +179,36 @@ def _padded_rows(coef: np.ndarray) -> np.ndarray:
 def _cheb2_pair(coef, p, s, t):
     r"""Evaluate both Chebyshev series of patch ``p`` at local (s, t).
 
-    The series are :math:`\sum_{i + j < n} c_{ij} T_i(s) T_j(t)` (total-degree truncation; the
-    table stores zeros for :math:`i + j \ge n` and in the padding columns).  The basis values
-    :math:`T_i(s)` and :math:`T_j(t)` (:data:`ROW_WIDTH` of each) go to a stack buffer; the rows
-    are accumulated column by column, :math:`a_j = \sum_i c_{ij} T_i(s)` (full-width vector
-    multiply-adds, no horizontal sum per row), and :math:`a_j` is dotted with :math:`T_j(t)` once
-    at the end. Re-association is allowed: the sums are well conditioned since :math:`|T| \le 1`.
-    Accumulating by columns instead of summing each row took the barge's 2.1 million centroid
-    pairs from 164 to 127 ns per evaluation (one core, this function and the patch search).
+    The series are :math:`\sum_{i + j < n} c_{ij} T_i(s) T_j(t)` (total degree n - 1 = 10; the
+    table stores zeros for :math:`i + j \ge n` and in the padding columns, checked on loading).
+    The basis values :math:`T_i(s)` and :math:`T_j(t)` (:data:`ROW_WIDTH` of each) go to a stack
+    buffer; the rows are accumulated column by column, :math:`a_j = \sum_i c_{ij} T_i(s)` (vector
+    multiply-adds, no horizontal sum per row), in three blocks of 4 columns, each over the rows
+    where the triangle has entries (11, 7 and 3 rows: 21 vector multiply-adds per series instead
+    of 33), and :math:`a_j` is dotted with :math:`T_j(t)` once at the end. Re-association is
+    allowed: the sums are well conditioned since :math:`|T| \le 1`. On the barge's 2.1 million
+    centroid pairs (one core, this function and the patch search): 164 ns per evaluation with a
+    horizontal sum per row, 130 by columns over the full rows, 104 over the triangle.
     """
-    n = coef.shape[2]
     buf = carray(_stack_buffer(24), (24,))  # 2 * ROW_WIDTH (a literal for the intrinsic)
     acc = carray(_stack_buffer(24), (24,))  # a_j of Q, then of Q_X
     _cheb_fill(buf, 0, s, ROW_WIDTH)
     _cheb_fill(buf, ROW_WIDTH, t, ROW_WIDTH)
     for j in range(2 * ROW_WIDTH):
         acc[j] = 0.0
-    for i in range(n):
+    for i in range(11):  # columns 0-3: rows i <= 10 - j, all 11
         w = buf[i]
-        for j in range(ROW_WIDTH):
+        for j in range(4):
+            acc[j] += coef[p, 0, i, j] * w
+            acc[ROW_WIDTH + j] += coef[p, 1, i, j] * w
+    for i in range(7):  # columns 4-7: rows i <= 6
+        w = buf[i]
+        for j in range(4, 8):
+            acc[j] += coef[p, 0, i, j] * w
+            acc[ROW_WIDTH + j] += coef[p, 1, i, j] * w
+    for i in range(3):  # columns 8-11: rows i <= 2
+        w = buf[i]
+        for j in range(8, 12):
             acc[j] += coef[p, 0, i, j] * w
             acc[ROW_WIDTH + j] += coef[p, 1, i, j] * w
     r0 = 0.0

@@ -219,3 +219,19 @@ def test_rejects_invalid_input():
         wave_term_arrays([0.0], [0.0])
     with pytest.raises(ValueError):
         wave_term_arrays([-1.0], [1.0])
+
+
+def test_a_table_outside_the_summed_triangle_is_refused():
+    # the patch sum skips the entries i + j >= 11 (zero in a total-degree-10 table)
+    from wavebody.green.infinite_depth import _padded_rows
+
+    good = np.zeros((3, 2, 11, 11))
+    good[:, :, 0, 10] = 1.0
+    good[:, :, 10, 0] = 1.0
+    assert _padded_rows(good).shape == (3, 2, 11, 12)
+    bad = good.copy()
+    bad[1, 0, 5, 6] = 1e-3
+    with pytest.raises(ValueError, match="total degree 10"):
+        _padded_rows(bad)
+    with pytest.raises(ValueError, match="shape"):
+        _padded_rows(np.zeros((3, 2, 12, 12)))
