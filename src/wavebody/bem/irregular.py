@@ -27,8 +27,8 @@ order, per Fourier mode m = 0 .. n - 1 about the z axis (with a lid built from o
 :func:`wavebody.mesh.lid.rotational_lid_mesh`; modes m and n - m give the same values, the pairs of
 a body of revolution).
 
-Cost: one real LU of the hull's Rankine matrix and an eigenproblem of the lid size. For
-Garrison's cylinder (T/a = 0.5) the exact values are nu = j_mn coth(j_mn T/a) = 2.882 (m = 0),
+Cost: one real LU of the hull's Rankine matrix, one solve with the lid's rows and an eigenproblem
+of the lid size. For Garrison's cylinder (T/a = 0.5) the exact values are nu = j_mn coth(j_mn T/a) = 2.882 (m = 0),
 4.002 (m = 1), 5.196 (m = 2), 5.564 (m = 0); at 1000 hull panels this gives them within 1 %.
 
 Example
@@ -190,10 +190,12 @@ def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: flo
     for (s_ss, _), (s_sl, d_sl), (s_ls, _), (s_ll, d_ll) in zip(ss, sl, ls, ll):
         # d_sl is the derivative along the lid panels' own normals (+z after the orientation above)
         lu = scipy.linalg.lu_factor(s_ss, check_finite=False, overwrite_a=s_ss is not hull_sources)
-        t_d = scipy.linalg.lu_solve(lu, d_sl, check_finite=False)
-        t_s = scipy.linalg.lu_solve(lu, s_sl, check_finite=False)
-        p = 2.0 * np.pi * np.eye(s_ll.shape[0]) + d_ll - s_ls @ t_d
-        q = s_ll - s_ls @ t_s
+        # S_LS S_SS^-1 by one transposed solve (the lid's rows), rather than S_SS^-1 D_SL and
+        # S_SS^-1 S_SL (twice as many columns): the barge's 2052 hull panels and 300 lid cells,
+        # 0.12-0.19 -> 0.06-0.08 s
+        t_ls = scipy.linalg.lu_solve(lu, s_ls.T, trans=1, check_finite=False).T
+        p = 2.0 * np.pi * np.eye(s_ll.shape[0]) + d_ll - t_ls @ d_sl
+        q = s_ll - t_ls @ s_sl
         # q (a single-layer operator on the lid, reduced by the hull) is well conditioned: a
         # standard eigenproblem of q^-1 p costs a third of the generalized (QZ) one
         try:
