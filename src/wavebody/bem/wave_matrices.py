@@ -26,8 +26,11 @@ from wavebody.green.infinite_depth import wave_term, wave_terms
 FOUR_PI = 4.0 * np.pi
 #: -1 / 4 pi, the factor of the bracket
 M_INV_4PI = -1.0 / FOUR_PI
-#: side of the square tiles of the pair-symmetric assembly (entries)
-TILE = 32
+#: side of the square tiles of the pair-symmetric assembly (entries). The barge's 2052 panels,
+#: both sides alternated in one process: 64 against 32 0.94 x, 48 against 64 1.05 x, 128 against
+#: 64 1.8 x (a tile's three 128 x 128 complex buffers, 256 KB each, are past malloc's mmap
+#: threshold: fresh pages, faulted in, for every tile)
+TILE = 64
 _G = 0.5 / np.sqrt(3.0)
 
 
