@@ -89,6 +89,14 @@ def _normal_part(dx, dy, rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, wan
     return hor + niz * d_z
 
 
+@njit(cache=True, inline="always")
+def _normal_part_inv(dx, dy, inv_rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, want_d):
+    """:func:`_normal_part` with the reciprocal of the horizontal distance given (0 for rh = 0)."""
+    if want_d:
+        return d_r * (-(njx * dx + njy * dy) * inv_rh) + njz * d_zeta
+    return d_r * ((nix * dx + niy * dy) * inv_rh) + niz * d_z
+
+
 @njit(cache=True)  # a call, not inlined in numba IR: the parallel loop stays quick to compile
 def _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d, finite,
            tab, ftab):
@@ -175,12 +183,15 @@ def _centroid_pair_from(ri, j, rj, i, dx, dy, rh, val, d_r, d_z, d_zeta, fpoints
                         want_d):
     """:func:`_centroid_pair` from the horizontal offset (dx, dy) of the pair (ri, j), its length
     ``rh`` and the kernel's (value, d/dR, d/dz, d/dzeta) there."""
-    x_ij = _normal_part(dx, dy, rh, d_r, d_z, d_zeta, fnormals[ri, 0], fnormals[ri, 1], fnormals[ri, 2],
-                        normals[j, 0], normals[j, 1], normals[j, 2], want_d)
+    # one reciprocal for both directions (the centroid rule's pairs are apart: rh > 0 unless one is
+    # right above the other, then the horizontal parts vanish)
+    inv_rh = 1.0 / rh if rh > 0.0 else 0.0
+    x_ij = _normal_part_inv(dx, dy, inv_rh, d_r, d_z, d_zeta, fnormals[ri, 0], fnormals[ri, 1], fnormals[ri, 2],
+                            normals[j, 0], normals[j, 1], normals[j, 2], want_d)
     ex = fpoints[rj, 0] - centers[i, 0]
     ey = fpoints[rj, 1] - centers[i, 1]
-    x_ji = _normal_part(ex, ey, rh, d_r, d_zeta, d_z, fnormals[rj, 0], fnormals[rj, 1], fnormals[rj, 2],
-                        normals[i, 0], normals[i, 1], normals[i, 2], want_d)
+    x_ji = _normal_part_inv(ex, ey, inv_rh, d_r, d_zeta, d_z, fnormals[rj, 0], fnormals[rj, 1], fnormals[rj, 2],
+                            normals[i, 0], normals[i, 1], normals[i, 2], want_d)
     return areas[j] * val, areas[j] * x_ij, areas[i] * val, areas[i] * x_ji
 
 
@@ -190,9 +201,9 @@ def _is_centroid_pair(ri, j, i, k, fpoints, centers, radii):
     collocation point of row ``ri`` against panel j, and its partner, row rj against panel i
     (the same distance to the image, the larger of the two panel radii)."""
     rmax = max(radii[i], radii[j])
-    d_img = np.sqrt((fpoints[ri, 0] - centers[j, 0]) ** 2 + (fpoints[ri, 1] - centers[j, 1]) ** 2
-                    + (fpoints[ri, 2] + centers[j, 2]) ** 2)
-    return d_img >= 8.0 * rmax and k * rmax <= 0.5
+    d2_img = ((fpoints[ri, 0] - centers[j, 0]) ** 2 + (fpoints[ri, 1] - centers[j, 1]) ** 2
+              + (fpoints[ri, 2] + centers[j, 2]) ** 2)
+    return d2_img >= 64.0 * rmax * rmax and k * rmax <= 0.5  # the distance >= 8 rmax, without a root
 
 
 @njit(cache=True, inline="always")
