@@ -81,6 +81,10 @@ _Q0L = _frozen(_bc.Q0_LARGE)
 _P1L = _frozen(_bc.P1_LARGE)
 _Q1L = _frozen(_bc.Q1_LARGE)
 
+#: the J0 and J1 series of x <= 8 as two rows of one length (J1's with leading zeros: the
+#: recurrence stays exactly 0 through them, so the values are those of the unpadded series)
+_J01_PADDED = _frozen([list(_bc.J0_SMALL) + [0.0] * max(0, len(_bc.J1_SMALL) - len(_bc.J0_SMALL)),
+                       list(_bc.J1_SMALL) + [0.0] * max(0, len(_bc.J0_SMALL) - len(_bc.J1_SMALL))])
 _TWO_OVER_PI = 2.0 / math.pi
 _INV_PI = 1.0 / math.pi
 
@@ -157,26 +161,23 @@ def j0j1_batch(x, m, out0, out1):
     units idle), then the entries beyond 8 are computed again by :func:`j0j1`. About 3 x fewer
     cycles than a call per entry (32 against 113 ns per pair on uniform x in [0, 8.6], one core).
     """
-    n0 = _J0S.shape[0]
-    n1 = _J1S.shape[0]
     for k in range(m):
         xx = min(x[k], 8.0)
         t = xx * xx * 0.03125 - 1.0
         t2 = 2.0 * t
-        b1 = 0.0
+        b1 = 0.0  # Clenshaw of J0, and of J1 / x (its series padded with a leading zero)
         b2 = 0.0
-        for i in range(n0 - 1, 0, -1):
-            b0 = t2 * b1 + (_J0S[i] - b2)
-            b2 = b1
-            b1 = b0
         d1 = 0.0
         d2 = 0.0
-        for i in range(n1 - 1, 0, -1):
-            d0 = t2 * d1 + (_J1S[i] - d2)
+        for i in range(_J01_PADDED.shape[1] - 1, 0, -1):
+            b0 = t2 * b1 + (_J01_PADDED[0, i] - b2)
+            d0 = t2 * d1 + (_J01_PADDED[1, i] - d2)
+            b2 = b1
+            b1 = b0
             d2 = d1
             d1 = d0
-        out0[k] = t * b1 + (_J0S[0] - b2)
-        out1[k] = xx * (t * d1 + (_J1S[0] - d2))
+        out0[k] = t * b1 + (_J01_PADDED[0, 0] - b2)
+        out1[k] = xx * (t * d1 + (_J01_PADDED[1, 0] - d2))
     for k in range(m):
         if x[k] > 8.0:
             out0[k], out1[k] = j0j1(x[k])
