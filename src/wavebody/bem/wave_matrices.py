@@ -75,23 +75,15 @@ def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want
     dy = yi - qy
     rh = np.sqrt(dx * dx + dy * dy)
     val, d_r, d_z, d_zeta = _kernel(rh, zi, qz, k, finite, tab, ftab)
-    return w * val, w * _normal_part(dx, dy, rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, want_d)
+    inv_rh = 1.0 / rh if rh > 0.0 else 0.0
+    return w * val, w * _normal_part(dx, dy, inv_rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, want_d)
 
 
 @njit(cache=True, inline="always")
-def _normal_part(dx, dy, rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, want_d):
+def _normal_part(dx, dy, inv_rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, want_d):
     """d/dn_xi (direct, source normal n_j) or n_i . grad_x (source formulation) of the kernel
-    from its R, z, zeta derivatives; (dx, dy) = x - xi horizontally, rh its length."""
-    if want_d:
-        hor = d_r * (-(njx * dx + njy * dy) / rh) if rh > 0.0 else 0.0
-        return hor + njz * d_zeta
-    hor = d_r * ((nix * dx + niy * dy) / rh) if rh > 0.0 else 0.0
-    return hor + niz * d_z
-
-
-@njit(cache=True, inline="always")
-def _normal_part_inv(dx, dy, inv_rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, want_d):
-    """:func:`_normal_part` with the reciprocal of the horizontal distance given (0 for rh = 0)."""
+    from its R, z, zeta derivatives; (dx, dy) = x - xi horizontally, ``inv_rh`` the reciprocal of
+    its length (0 where the length is 0: the horizontal part then vanishes)."""
     if want_d:
         return d_r * (-(njx * dx + njy * dy) * inv_rh) + njz * d_zeta
     return d_r * ((nix * dx + niy * dy) * inv_rh) + niz * d_z
@@ -186,11 +178,11 @@ def _centroid_pair_from(ri, j, rj, i, dx, dy, rh, val, d_r, d_z, d_zeta, fpoints
     # one reciprocal for both directions (the centroid rule's pairs are apart: rh > 0 unless one is
     # right above the other, then the horizontal parts vanish)
     inv_rh = 1.0 / rh if rh > 0.0 else 0.0
-    x_ij = _normal_part_inv(dx, dy, inv_rh, d_r, d_z, d_zeta, fnormals[ri, 0], fnormals[ri, 1], fnormals[ri, 2],
+    x_ij = _normal_part(dx, dy, inv_rh, d_r, d_z, d_zeta, fnormals[ri, 0], fnormals[ri, 1], fnormals[ri, 2],
                             normals[j, 0], normals[j, 1], normals[j, 2], want_d)
     ex = fpoints[rj, 0] - centers[i, 0]
     ey = fpoints[rj, 1] - centers[i, 1]
-    x_ji = _normal_part_inv(ex, ey, inv_rh, d_r, d_zeta, d_z, fnormals[rj, 0], fnormals[rj, 1], fnormals[rj, 2],
+    x_ji = _normal_part(ex, ey, inv_rh, d_r, d_zeta, d_z, fnormals[rj, 0], fnormals[rj, 1], fnormals[rj, 2],
                             normals[i, 0], normals[i, 1], normals[i, 2], want_d)
     return areas[j] * val, areas[j] * x_ij, areas[i] * val, areas[i] * x_ji
 
