@@ -47,7 +47,7 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
 
     Parameters
     ----------
-    matrix : (n, n) complex array
+    matrix : (n, n) complex array or :class:`~wavebody.bem.split_matrix.SplitMatrix`
         The system matrix (not modified).
     rhs : (n, m) float or complex array
         Right-hand sides (real matrix and right-hand sides give a real solution).
@@ -76,7 +76,7 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     iterations : int
         Iterations (matrix products) performed.
     """
-    a = np.asarray(matrix)
+    a = matrix if hasattr(matrix, "rows_times_transpose") else np.asarray(matrix)
     b = np.asarray(rhs, dtype=np.result_type(a.dtype, rhs.dtype, np.float64))
     n, m = b.shape
     tols = np.broadcast_to(np.asarray(tol, dtype=float), (m,)).copy()
@@ -103,7 +103,7 @@ def gmres(matrix: np.ndarray, rhs: np.ndarray, *, tol: float | np.ndarray = 1e-1
     for it in range(k):
         spent += idx.size
         v_it = basis[it]
-        w = v_it @ a.T
+        w = a.rows_times_transpose(v_it) if hasattr(a, "rows_times_transpose") else v_it @ a.T
         if shift != 0.0:
             w += shift * v_it
         v = basis[: it + 1].transpose(1, 0, 2)  # (columns, vectors, n): strided views, BLAS-able

@@ -34,6 +34,7 @@ import numpy as np
 import scipy.linalg
 from scipy.linalg.lapack import get_lapack_funcs
 
+from wavebody.bem.split_matrix import SplitMatrix
 from wavebody.errors import SolverError
 
 logger = logging.getLogger(__name__)
@@ -282,8 +283,9 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
 
     Parameters
     ----------
-    matrix : (n, n) float or complex array
-        The system matrix: kept unless ``overwrite`` (the LU then factors it in place).
+    matrix : (n, n) float or complex array, or :class:`~wavebody.bem.split_matrix.SplitMatrix`
+        The system matrix: kept unless ``overwrite`` (the LU then factors it in place; a
+        SplitMatrix is made dense for the LU, and kept).
     rhs : (n,) or (n, m) array
         Right-hand sides.
     label : str
@@ -313,11 +315,15 @@ def solve_system(matrix: np.ndarray, rhs: np.ndarray, *, label: str = "", method
     """
     if method not in METHODS:
         raise SolverError(f"linear solver {method!r} unknown (allowed: {', '.join(METHODS)})")
-    a = np.asarray(matrix)
+    split = isinstance(matrix, SplitMatrix)
+    a = matrix if split else np.asarray(matrix)
     b = np.asarray(rhs)
 
     def lu(columns):
-        full = a if overwrite and a.dtype.kind in "fc" else a.astype(np.result_type(a.dtype, np.float64), copy=True)
+        if split:
+            full = a.dense()
+        else:
+            full = a if overwrite and a.dtype.kind in "fc" else a.astype(np.result_type(a.dtype, np.float64), copy=True)
         if shift != 0.0:
             full[np.diag_indices(full.shape[0])] += shift
         return factor_and_solve(full, columns, label=label)

@@ -22,12 +22,14 @@ import logging
 from typing import Callable, Sequence
 
 import numpy as np
+import scipy.sparse
 
 from wavebody.bem.linear import (DEFAULT_RTOL, METHODS as LINEAR_SOLVERS, STACKED_MAX, blas_threads, solve_stacked,
                                  solve_system, solver_threads, thread_pool)
 from wavebody.bem.panels import PanelArrays, generalized_normals, DOF_INDEX
 from wavebody.bem.rankine_matrices import rankine_influence
 from wavebody.bem.results import DOF_NAMES, RawResults
+from wavebody.bem.split_matrix import SplitMatrix
 from wavebody.bem.symmetry import Planes, Rotation, resolve_symmetry
 from wavebody.checks.preflight import preflight
 from wavebody.errors import SolverError
@@ -130,11 +132,15 @@ class _Block:
 
     def __init__(self, field: PanelArrays, src: PanelArrays, want_d: bool, water_depth: float,
                  keep_parts: bool = False, pair_symmetric: bool = False,
-                 on_source: Callable[[np.ndarray], None] | None = None, rotation_order: int = 0):
+                 on_source: Callable[[np.ndarray], None] | None = None, rotation_order: int = 0,
+                 plane_waves: tuple[np.ndarray, float] | None = None):
         from wavebody.bem.wave_matrices import wave_influence
 
         self._wave = wave_influence
         self.field, self.src, self.want_d = field, src, want_d
+        self.water_depth = float(water_depth)
+        self._near = None  # the pairs near the free-surface image (their imaginary parts' finer rule)
+        self.center, self.reach = _expansion_disk([field.centers, src.qpoints.reshape(-1, 3)], plane_waves)
         self.pair_symmetric = bool(pair_symmetric)
         self.rotation_order = int(rotation_order)
         self.finite = bool(np.isfinite(water_depth))
@@ -154,13 +160,81 @@ class _Block:
             rankine_influence(*args, True, -float(water_depth), want_d, add_to=(s_r, x_r))
         self.s_rankine, self.x_rankine = s_r, x_r
 
-    def matrices(self, k: float, tab, ftab, vn: np.ndarray | None = None):
-        """(S, X) complex at the quadrature wavenumber ``k`` with the given kernel tables; with
-        ``vn`` (n_src, c), (S @ vn, X) without storing S."""
+    def imaginary_factors(self, k: float, tab, ftab):
+        """((P_S, Q_S, C_S), (P_X, Q_X, C_X)): the imaginary parts Im S = P_S Q_S^T + C_S and
+        Im X = P_X Q_X^T + C_X at the quadrature wavenumber ``k`` (deep water: K).
+
+        The separable parts (:mod:`wavebody.green.propagating`) integrate each column by one rule,
+        the one the real parts take for the distant pairs (the centroid, or the panel's Gauss rule
+        where k r > 0.5); the sparse C (:func:`~wavebody.bem.wave_matrices.near_imaginary`) moves
+        the pairs with a finer rule to it, so that the real and imaginary parts of every entry take
+        the same rule."""
+        from wavebody.bem.wave_matrices import near_imaginary
+        from wavebody.green.propagating import Vertical, column_factors, directions_needed, row_factors
+
+        vertical = Vertical.finite(float(ftab[1]), self.water_depth) if self.finite else Vertical.deep(k)
+        m = directions_needed(vertical.k * 2.0 * self.reach)
         f, s = self.field, self.src
-        return self._wave(k, f.centers, f.normals, s.centers, s.normals, s.areas, s.radii, s.corners, s.qpoints,
-                          s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab,
-                          self.pair_symmetric, vn, self.rotation_order)
+        gauss = (k * s.radii > 0.5)[:, None]
+        points = np.where(gauss[:, :, None], s.qpoints, s.centers[:, None, :])
+        weights = np.where(gauss, s.qweights, np.where(np.arange(s.qweights.shape[1]) == 0, s.areas[:, None], 0.0))
+        p_s = row_factors(vertical, f.centers, None, self.center, m)
+        # the dipole matrix: the same rows, the columns differentiated along n_xi; K: the reverse
+        q_s, q_x = column_factors(vertical, points, weights, s.normals if self.want_d else None, self.center, m)
+        if self._near is None:
+            from wavebody.bem.wave_matrices import near_pattern
+
+            self._near = near_pattern(f.centers, s.centers, s.radii)
+        c_s, c_x = near_imaginary(k, f.centers, f.normals, s.centers, s.normals, s.areas, s.radii, s.corners,
+                                  s.qpoints, s.qweights, self.want_d, self.finite, tab, ftab, self._near)
+        if self.want_d:
+            return (p_s, q_s, c_s), (p_s, q_x, c_x)
+        return (p_s, q_s, c_s), (row_factors(vertical, f.centers, f.normals, self.center, m), q_s, c_x)
+
+    def matrices(self, k: float, tab, ftab, vn: np.ndarray | None = None, split: bool = False):
+        """(S, X) at the quadrature wavenumber ``k`` with the given kernel tables; with ``vn``
+        (n_src, c), (S @ vn, X) without storing S.
+
+        The matrices are complex arrays, or with ``split`` :class:`~wavebody.bem.split_matrix.SplitMatrix`
+        (real part and the imaginary part's factors: half the memory, half the cost of a product)."""
+        from wavebody.bem.split_matrix import SplitMatrix
+
+        f, s = self.field, self.src
+        s_re, x_re = self._wave(k, f.centers, f.normals, s.centers, s.normals, s.areas, s.radii, s.corners, s.qpoints,
+                                s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab,
+                                self.pair_symmetric, vn, self.rotation_order)
+        (p_s, q_s, c_s), (p_x, q_x, c_x) = self.imaginary_factors(k, tab, ftab)
+        x = SplitMatrix(x_re, p_x, q_x, c_x)
+        if vn is not None:
+            sv = s_re + 1j * (p_s @ (q_s.T @ vn) + c_s @ vn)  # s_re: (Re S) @ vn
+        else:
+            sv = SplitMatrix(s_re, p_s, q_s, c_s)
+        if split:
+            return sv, x
+        x_re = s_re = None
+        return (sv if vn is not None else _dense(sv)), _dense(x)
+
+
+def _dense(a) -> np.ndarray:
+    """The complex array of a SplitMatrix, its real part freed as soon as copied."""
+    out = a.dense()
+    a.real = None
+    return out
+
+
+def _expansion_disk(points: Sequence[np.ndarray], given: tuple[np.ndarray, float] | None) -> tuple[np.ndarray, float]:
+    """(centre, radius) of a horizontal disk holding ``points`` (the plane-wave expansion of the
+    imaginary parts): ``given``, checked, or the centre of their horizontal bounding box."""
+    xy = np.concatenate([np.asarray(p)[:, :2] for p in points])
+    if given is None:
+        center = 0.5 * (xy.min(axis=0) + xy.max(axis=0)) if xy.size else np.zeros(2)
+        reach = float(np.sqrt(((xy - center) ** 2).sum(axis=1).max())) if xy.size else 0.0
+        return center, reach
+    center, reach = np.asarray(given[0], dtype=float), float(given[1])
+    far = float(np.sqrt(((xy - center) ** 2).sum(axis=1).max())) if xy.size else 0.0
+    if far > reach * (1.0 + 1e-9) + 1e-12:
+        raise ValueError(f"a point is {far:.6g} m from the expansion centre, beyond the radius {reach:.6g} m given")
+    return center, reach
 
 
 def _images(field: PanelArrays, sym: Planes | Rotation) -> list[PanelArrays]:
@@ -196,7 +270,7 @@ class _SymmetricBlock:
     """
 
     def __init__(self, field: PanelArrays, src: PanelArrays, sym: Planes | Rotation, want_d: bool,
-                 water_depth: float, keep_parts: bool = False):
+                 water_depth: float, keep_parts: bool = False, plane_waves: tuple[np.ndarray, float] | None = None):
 
         self.sym = sym
         self.shape = (sym.order, field.n, src.n)
@@ -208,7 +282,8 @@ class _SymmetricBlock:
         else:
             groups = [([image], field is src) for image in images]
         self.blocks = [_Block(_stacked(fields), src, want_d, water_depth, keep_parts=keep_parts,
-                              pair_symmetric=pair, rotation_order=rotation if len(fields) > 1 else 0)
+                              pair_symmetric=pair, rotation_order=rotation if len(fields) > 1 else 0,
+                              plane_waves=plane_waves)
                        for fields, pair in groups if fields]
 
     def _combined(self, per_block: list[np.ndarray]) -> np.ndarray:
@@ -337,7 +412,8 @@ def _potentials_with_lid(s_vn: np.ndarray, x: np.ndarray | list, lid_blocks: dic
 
     ``s_vn`` is the hull's S @ vn (the hull's S itself is not needed), ``x`` its D, or a list
     holding D alone, which is emptied once D is copied into the extended matrix (so that the
-    caller's matrix is freed: peak memory).
+    caller's matrix is freed: peak memory). With D a :class:`~wavebody.bem.split_matrix.SplitMatrix`
+    the lid's blocks are too (from the same plane-wave expansion), and so is the extended matrix.
 
     Returns
     -------
@@ -354,6 +430,27 @@ def _potentials_with_lid(s_vn: np.ndarray, x: np.ndarray | list, lid_blocks: dic
     s_ls, x_ls = lid_blocks["LS"]
     s_ll, _ = lid_blocks["LL"]
     n, m = x.shape[0], s_ll.shape[0]
+    if isinstance(x, SplitMatrix):
+        # the extended matrix split too: its real part blocks as below, its imaginary part of the
+        # same rank (the rows of the hull and lid collocation points, the columns of the hull's
+        # dipoles and of K times the lid's sources: the blocks share one plane-wave expansion)
+        real = np.empty((n + m, n + m))
+        real[:n, :n] = x.real
+        rows = np.concatenate([x.rows, x_ls.rows])
+        cols = np.concatenate([x.cols, big_k * s_sl.cols])
+        sparse = scipy.sparse.bmat([[x.sparse, big_k * s_sl.sparse], [x_ls.sparse, big_k * s_ll.sparse]], format="csr")
+        if isinstance(handed_over, list):
+            handed_over.clear()
+        x = None
+        real[np.arange(n), np.arange(n)] += 0.5
+        np.multiply(big_k, s_sl.real, out=real[:n, n:])
+        real[n:, :n] = x_ls.real
+        np.multiply(big_k, s_ll.real, out=real[n:, n:])
+        real[n + np.arange(m), n + np.arange(m)] -= 1.0
+        rhs = np.concatenate([s_vn, s_ls @ vn], axis=0)
+        solution = solve_system(SplitMatrix(real, rows, cols, sparse), rhs, label=label, method=method, rtol=rtol,
+                                memory=memory)
+        return solution[:n], big_k * solution[n:]
     # filled block by block (no intermediate copies of the N x N block: peak memory)
     matrix = np.empty((n + m, n + m), dtype=np.result_type(x.dtype, s_sl.dtype, x_ls.dtype, s_ll.dtype))
     matrix[:n, :n] = x
@@ -538,9 +635,14 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         irregular = irregular_wavenumbers(mesh, water_depth=water_depth, k_max=1.2 * k_top,
                                           hull_sources=hull_sources)
 
+    # one plane-wave expansion of the imaginary parts for every block (the lid's extended system
+    # combines their factors): a disk about the symmetry axis, or about the hull's bounding box
+    outline = np.concatenate([mesh.vertices] + ([lid.vertices] if use_lid and lid is not None else []))[:, :2]
+    centre = np.zeros(2) if sym is not None else 0.5 * (outline.min(axis=0) + outline.max(axis=0))
+    disk = (centre, float(np.sqrt(((outline - centre) ** 2).sum(axis=1).max())))
     if sym is not None:
         reduced = PanelArrays.from_mesh(sym.reduced(mesh))
-        hull = _SymmetricBlock(reduced, reduced, sym, want_d, water_depth, keep_parts=limits)
+        hull = _SymmetricBlock(reduced, reduced, sym, want_d, water_depth, keep_parts=limits, plane_waves=disk)
         if estimate:
             estimate_irregular(None)
     else:
@@ -548,7 +650,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         # the hull stands on the sea bed (its interior problem then has the bed image too)
         reuse = estimate and not stands_on_bed(mesh, water_depth)
         hull = _Block(p, p, want_d, water_depth, keep_parts=limits, pair_symmetric=True,
-                      on_source=estimate_irregular if reuse else None)
+                      on_source=estimate_irregular if reuse else None, plane_waves=disk)
         if estimate and not reuse:
             estimate_irregular(None)
     lid_panels = None
@@ -558,13 +660,14 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         if not blocks:
             if sym is not None:
                 lid_reduced = PanelArrays.from_mesh(sym.reduced(lid))
-                blocks.update(SL=_SymmetricBlock(reduced, lid_reduced, sym, want_d, water_depth),
-                              LS=_SymmetricBlock(lid_reduced, reduced, sym, want_d, water_depth),
-                              LL=_SymmetricBlock(lid_reduced, lid_reduced, sym, want_d, water_depth))
+                blocks.update(SL=_SymmetricBlock(reduced, lid_reduced, sym, want_d, water_depth, plane_waves=disk),
+                              LS=_SymmetricBlock(lid_reduced, reduced, sym, want_d, water_depth, plane_waves=disk),
+                              LL=_SymmetricBlock(lid_reduced, lid_reduced, sym, want_d, water_depth, plane_waves=disk))
             else:
-                blocks.update(SL=_Block(p, lid_panels, want_d, water_depth),
-                              LS=_Block(lid_panels, p, want_d, water_depth),
-                              LL=_Block(lid_panels, lid_panels, want_d, water_depth, pair_symmetric=True))
+                blocks.update(SL=_Block(p, lid_panels, want_d, water_depth, plane_waves=disk),
+                              LS=_Block(lid_panels, p, want_d, water_depth, plane_waves=disk),
+                              LL=_Block(lid_panels, lid_panels, want_d, water_depth, pair_symmetric=True,
+                                        plane_waves=disk))
         return blocks
 
     if use_lid and lid is not None:
@@ -657,13 +760,12 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             rtol = np.concatenate([np.full(nd + nb, DEFAULT_RTOL), np.full(extra.size, DIAGNOSTIC_RTOL)])
             lid_possible = lid_panels is not None and big_k >= k_lid
             if sym is None and formulation == "direct":
-                # S is never stored: the assembly forms S @ rhs (memory: X and the Rankine sums only);
-                # the LU may factor X in place unless the lid may need it again
-                sv, x = hull.matrices(kq, tab, ftab, rhs)
+                # S is never stored: the assembly forms S @ rhs (memory: the real part of X, the
+                # factors of its imaginary part and the Rankine sums only)
+                sv, x = hull.matrices(kq, tab, ftab, rhs, split=True)
                 mats = [(sv, x)]
                 with blas_threads(solver_threads()):
-                    phi = solve_system(x, sv, label=label, method=linear_solver, rtol=rtol, shift=0.5,
-                                       overwrite=not lid_possible, memory=memory)
+                    phi = solve_system(x, sv, label=label, method=linear_solver, rtol=rtol, shift=0.5, memory=memory)
             else:
                 mats = _parts(hull.matrices(kq, tab, ftab))
 
@@ -679,7 +781,9 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
             suspect = not estimate or bool(np.any(distance <= HASKIND_BAND))
             if lid_possible and (near or (suspect and _haskind_flag(loads, dofs, size))):
                 # near an irregular frequency: solve again with the lid (extended integral equation)
-                lid_mats = {key: _parts(b.matrices(kq, tab, ftab)) for key, b in lid_blocks().items()}
+                split = sym is None and formulation == "direct"
+                lid_mats = {key: _parts(b.matrices(kq, tab, ftab, split=split) if split else b.matrices(kq, tab, ftab))
+                            for key, b in lid_blocks().items()}
                 if sym is None and formulation == "direct":
                     hull_x = [x]  # handed over: freed once copied into the extended matrix
                     mats = x = None

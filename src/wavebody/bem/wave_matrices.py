@@ -10,6 +10,10 @@ integrated, by a rule chosen per pair: the centroid for distant pairs, the panel
 rule when the pair is close to the free-surface image point or the panel is not small against the
 wavelength, and a 4 x 4 subdivision of the Gauss rule when the image of the collocation point is
 within a few panel radii (the logarithmic singularity of the wave term at the free surface).
+
+Only the real parts are formed here, into real arrays: the imaginary part of the wave term (the
+propagating wave, smooth and of low rank) is given in separable form by
+:mod:`wavebody.green.propagating` over every panel's 2 x 2 Gauss rule.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
+from wavebody.green.bessel import j0j1
 from wavebody.green.finite_depth import finite_depth_term, prepare_finite_depth
 from wavebody.green.infinite_depth import wave_term, wave_terms
 
@@ -28,7 +33,7 @@ FOUR_PI = 4.0 * np.pi
 M_INV_4PI = -1.0 / FOUR_PI
 #: side of the square tiles of the pair-symmetric assembly (entries). The barge's 2052 panels,
 #: both sides alternated in one process: 64 against 32 0.94 x, 48 against 64 1.05 x, 128 against
-#: 64 1.8 x (a tile's three 128 x 128 complex buffers, 256 KB each, are past malloc's mmap
+#: 64 1.8 x (with complex tiles: three 128 x 128 buffers of 256 KB each, past malloc's mmap
 #: threshold: fresh pages, faulted in, for every tile)
 TILE = 64
 _G = 0.5 / np.sqrt(3.0)
@@ -41,10 +46,49 @@ def placeholder_finite_depth_table() -> tuple:
 
 
 @njit(cache=True, inline="always")
-def _kernel(rh, zi, qz, k, finite, tab, ftab):
-    """Wave part of the bracket at horizontal distance ``rh`` between a field point at depth ``zi``
-    and a source point at ``qz``: (value, d/dR, d/dz, d/dzeta), the exactly integrated images
-    removed. Symmetric in (zi, qz): swapping them swaps the last two."""
+def _kernel(rh, zi, qz, k, finite, tab, ftab, imag=False):
+    """The real (:func:`_kernel_real`) or, with ``imag``, the imaginary part (:func:`_kernel_imag`)
+    of the bracket's wave part: (value, d/dR, d/dz, d/dzeta)."""
+    if imag:
+        return _kernel_imag(rh, zi, qz, k, finite, ftab)
+    return _kernel_real(rh, zi, qz, k, finite, tab, ftab)
+
+
+@njit(cache=True, inline="always")
+def _kernel_imag(rh, zi, qz, k, finite, ftab):
+    """The imaginary part of the bracket's wave part (value, d/dR, d/dz, d/dzeta): the propagating
+    wave C Z(z) Z(zeta) J0(k R) in closed form (:mod:`wavebody.green.propagating`: deep water
+    Z = e^{Kz}, C = 2 pi K; depth h: Z = cosh k(z + h) / cosh kh, C = 2 pi k cosh^2 kh /
+    (kh + sinh kh cosh kh)), the same as the tabulated kernels' imaginary parts."""
+    if finite:
+        kp = ftab[1]
+        e = np.exp(-2.0 * kp * ftab[2])
+        a = 1.0 / (1.0 + e)
+        b = e * a
+        amp = 2.0 * np.pi * kp / (kp * ftab[2] * 4.0 * e * a * a + (1.0 - e) * a)
+        up_i = a * np.exp(kp * zi)
+        dn_i = b * np.exp(-kp * zi)
+        up_q = a * np.exp(kp * qz)
+        dn_q = b * np.exp(-kp * qz)
+        z_i, dz_i = up_i + dn_i, kp * (up_i - dn_i)
+        z_q, dz_q = up_q + dn_q, kp * (up_q - dn_q)
+    else:
+        kp = k
+        amp = 2.0 * np.pi * k
+        z_i = np.exp(k * zi)
+        z_q = np.exp(k * qz)
+        dz_i = k * z_i
+        dz_q = k * z_q
+    bj0, bj1 = j0j1(kp * rh)
+    return amp * z_i * z_q * bj0, -amp * z_i * z_q * kp * bj1, amp * dz_i * z_q * bj0, amp * z_i * dz_q * bj0
+
+
+@njit(cache=True, inline="always")
+def _kernel_real(rh, zi, qz, k, finite, tab, ftab):
+    """Real part of the wave part of the bracket at horizontal distance ``rh`` between a field
+    point at depth ``zi`` and a source point at ``qz``: (value, d/dR, d/dz, d/dzeta), the exactly
+    integrated images removed (the imaginary part, the propagating wave, is added in separable form
+    by :mod:`wavebody.green.propagating`). Symmetric in (zi, qz): swapping them swaps the last two."""
     if finite:
         hh, h_r, h_z, h_zeta = finite_depth_term(rh, zi, qz, ftab[0], ftab[1], ftab[2], ftab[3], ftab[4], ftab[5],
                                                  ftab[6], ftab[7], ftab[8], ftab[9], ftab[10], ftab[11], ftab[12],
@@ -53,7 +97,7 @@ def _kernel(rh, zi, qz, k, finite, tab, ftab):
         dz2 = zi + qz + 2.0 * ftab[2]
         r2 = np.sqrt(rh * rh + dz2 * dz2)
         ir3 = 1.0 / (r2 * r2 * r2)
-        return hh - 1.0 / r2, h_r + rh * ir3, h_z + dz2 * ir3, h_zeta + dz2 * ir3
+        return hh.real - 1.0 / r2, h_r.real + rh * ir3, h_z.real + dz2 * ir3, h_zeta.real + dz2 * ir3
     big_x = k * rh
     big_y = -k * (zi + qz)
     f, fx = wave_term(big_x, big_y, tab[0], tab[1], tab[2], tab[3])
@@ -62,19 +106,19 @@ def _kernel(rh, zi, qz, k, finite, tab, ftab):
 
 @njit(cache=True, inline="always")
 def _deep_parts(k, r0, f, fx):
-    """The deep-water bracket's wave part (value, d/dR, d/dz, d/dzeta) from F and F_X at
-    X = K R, Y = -K (z + zeta), with ``r0`` = sqrt(X^2 + Y^2)."""
-    d_v = 2.0 * k * k * (f + 1.0 / r0)  # d/dz = d/dzeta of F(X, -K(z + zeta))
-    return 2.0 * k * f + 0.0j, 2.0 * k * k * fx + 0.0j, d_v + 0.0j, d_v + 0.0j
+    """The real part of the deep-water bracket's wave part (value, d/dR, d/dz, d/dzeta) from F
+    and F_X at X = K R, Y = -K (z + zeta), with ``r0`` = sqrt(X^2 + Y^2)."""
+    d_v = 2.0 * k * k * (f.real + 1.0 / r0)  # d/dz = d/dzeta of F(X, -K(z + zeta))
+    return 2.0 * k * f.real, 2.0 * k * k * fx.real, d_v, d_v
 
 
 @njit(cache=True, inline="always")
-def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want_d, finite, tab, ftab):
+def _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k, want_d, finite, tab, ftab, imag=False):
     """Weighted wave-part bracket value and its normal derivative at one quadrature point."""
     dx = xi - qx
     dy = yi - qy
     rh = np.sqrt(dx * dx + dy * dy)
-    val, d_r, d_z, d_zeta = _kernel(rh, zi, qz, k, finite, tab, ftab)
+    val, d_r, d_z, d_zeta = _kernel(rh, zi, qz, k, finite, tab, ftab, imag)
     inv_rh = 1.0 / rh if rh > 0.0 else 0.0
     return w * val, w * _normal_part(dx, dy, inv_rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz, want_d)
 
@@ -89,10 +133,37 @@ def _normal_part(dx, dy, inv_rh, d_r, d_z, d_zeta, nix, niy, niz, njx, njy, njz,
     return d_r * ((nix * dx + niy * dy) * inv_rh) + niz * d_z
 
 
+@njit(cache=True, inline="always")
+def _rule(d_img, rj, k):
+    """The quadrature rule of a pair: 0 the centroid, 1 the panel's 2 x 2 Gauss rule (the field
+    point within 8 panel radii of the panel's image, or the panel not small against the
+    wavelength: k r > 0.5), 2 its 4 x 4 subdivision (within 3 radii)."""
+    if d_img < 3.0 * rj:
+        return 2
+    if d_img < 8.0 * rj or k * rj > 0.5:
+        return 1
+    return 0
+
+
+@njit(cache=True, inline="always")
+def _gauss(i, j, k, fpoints, fnormals, normals, qpoints, qweights, want_d, finite, tab, ftab, imag):
+    """Wave parts (S, X) of the pair (field point i, panel j) by the panel's Gauss rule."""
+    ws = 0.0
+    wx = 0.0
+    for q in range(qweights.shape[1]):
+        a1, a2 = _accumulate(fpoints[i, 0], fpoints[i, 1], fpoints[i, 2], fnormals[i, 0], fnormals[i, 1],
+                             fnormals[i, 2], qpoints[j, q, 0], qpoints[j, q, 1], qpoints[j, q, 2], qweights[j, q],
+                             normals[j, 0], normals[j, 1], normals[j, 2], k, want_d, finite, tab, ftab, imag)
+        ws += a1
+        wx += a2
+    return ws, wx
+
+
 @njit(cache=True)  # a call, not inlined in numba IR: the parallel loop stays quick to compile
 def _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d, finite,
-           tab, ftab):
-    """Wave parts (S, X) of the pair (field point i, panel j), by the rule the pair needs."""
+           tab, ftab, imag=False):
+    """Real wave parts (S, X) of the pair (field point i, panel j), by the rule the pair needs
+    (:func:`_rule`); with ``imag`` the imaginary parts."""
     xi = fpoints[i, 0]
     yi = fpoints[i, 1]
     zi = fpoints[i, 2]
@@ -104,12 +175,13 @@ def _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, 
     cz = centers[j, 2]
     d_img = np.sqrt((xi - cx) ** 2 + (yi - cy) ** 2 + (zi + cz) ** 2)
     rj = radii[j]
-    ws = 0.0 + 0.0j
-    wx = 0.0 + 0.0j
+    ws = 0.0
+    wx = 0.0
     njx = normals[j, 0]
     njy = normals[j, 1]
     njz = normals[j, 2]
-    if d_img < 3.0 * rj:
+    rule = _rule(d_img, rj, k)
+    if rule == 2:
         nsub = 4
         for a in range(nsub):
             for b in range(nsub):
@@ -135,19 +207,14 @@ def _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, 
                         jz = dux * dvy - duy * dvx
                         w = 0.25 * np.sqrt(jx * jx + jy * jy + jz * jz) / (nsub * nsub)
                         a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qx, qy, qz, w, njx, njy, njz, k,
-                                             want_d, finite, tab, ftab)
+                                             want_d, finite, tab, ftab, imag)
                         ws += a1
                         wx += a2
-    elif d_img < 8.0 * rj or k * rj > 0.5:
-        for q in range(qweights.shape[1]):
-            a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, qpoints[j, q, 0], qpoints[j, q, 1],
-                                 qpoints[j, q, 2], qweights[j, q], njx, njy, njz, k, want_d, finite, tab,
-                                 ftab)
-            ws += a1
-            wx += a2
+    elif rule == 1:
+        ws, wx = _gauss(i, j, k, fpoints, fnormals, normals, qpoints, qweights, want_d, finite, tab, ftab, imag)
     else:
         a1, a2 = _accumulate(xi, yi, zi, nix, niy, niz, cx, cy, cz, areas[j], njx, njy, njz, k, want_d,
-                             finite, tab, ftab)
+                             finite, tab, ftab, imag)
         ws += a1
         wx += a2
     return ws, wx
@@ -207,7 +274,11 @@ def _with_rankine(ri, j, rj, i, s_ij, x_ij, s_ji, x_ji, s_rankine, x_rankine):
 
 def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
                    x_rankine, want_d, finite, tab, ftab, pair_symmetric=False, vn=None, rotation_order=0):
-    """Full influence matrices at one frequency.
+    """Real parts of the influence matrices at one frequency.
+
+    The imaginary parts (the propagating wave, a smooth function of low numerical rank) are not
+    formed here: :mod:`wavebody.green.propagating` gives them in separable form, and
+    :class:`wavebody.bem.solver._Block` adds them.
 
     Parameters
     ----------
@@ -230,8 +301,8 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
         (the kernel depends on R, z and zeta only, and the two directions swap z and zeta), which
         halves the kernel evaluations of the distant pairs.
     vn : (n, c) complex, optional
-        If given, S is not stored: the product S @ vn is formed entry by entry instead (the
-        right-hand side of the direct formulation; saves an N x N complex array).
+        If given, Re S is not stored: the product (Re S) @ vn is formed tile by tile instead (the
+        right-hand side of the direct formulation; saves an N x N array).
     rotation_order : int
         n >= 2 when the field points are the panel centroids rotated by 2 pi p / n about the z axis
         for p = 1 ... n - 1, stacked (m = (n - 1) n_panels): the entry of rotation p, row i and
@@ -241,33 +312,40 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
 
     Returns
     -------
-    S : (m, n) complex, or S @ vn (m, c) if ``vn`` is given
-        S_ij = int_j G(x_i, xi) dS.
-    X : (m, n) complex
-        X_ij = int_j dG/dn_xi dS (direct) or n_i . grad_x int_j G dS (source).
+    S : (m, n) float, or (Re S) @ vn (m, c) complex if ``vn`` is given
+        Re S_ij = Re int_j G(x_i, xi) dS.
+    X : (m, n) float
+        Re X_ij = Re int_j dG/dn_xi dS (direct) or Re n_i . grad_x int_j G dS (source).
     """
     m = fpoints.shape[0]
     store_s = vn is None
     if store_s:
-        vn = np.zeros((centers.shape[0], 0), dtype=np.complex128)
-    vn = np.ascontiguousarray(vn, dtype=np.complex128)
+        vn_parts = np.zeros((centers.shape[0], 0))
+    else:  # the real and imaginary parts side by side: the real matrix times both in one product
+        vn = np.asarray(vn, dtype=np.complex128)
+        vn_parts = np.ascontiguousarray(np.concatenate([vn.real, vn.imag], axis=1))
     # one accumulator per numba thread (tiles of one row block run on different threads)
-    acc = np.zeros((0 if store_s else numba.config.NUMBA_NUM_THREADS, m, vn.shape[1]), dtype=np.complex128)
+    acc = np.zeros((0 if store_s else numba.config.NUMBA_NUM_THREADS, m, vn_parts.shape[1]))
     rot = int(rotation_order)
     if rot and fpoints.shape[0] != (rot - 1) * centers.shape[0]:
         raise ValueError(f"rotation_order = {rot}: expected {(rot - 1) * centers.shape[0]} field points")
     # the outputs allocated by numpy, which asks the kernel for huge pages for large arrays (numba's
     # allocator does not): fewer page faults and TLB misses as the tiles write their transposes
-    s_out = np.empty((m, centers.shape[0]) if store_s else (0, 0), dtype=np.complex128)
-    x_out = np.empty((m, centers.shape[0]), dtype=np.complex128)
+    s_out = np.empty((m, centers.shape[0]) if store_s else (0, 0))
+    x_out = np.empty((m, centers.shape[0]))
     _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
-                    x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn, acc, rot, s_out, x_out)
-    return (s_out if store_s else acc.sum(axis=0)), x_out
+                    x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn_parts, acc, rot, s_out, x_out)
+    if store_s:
+        return s_out, x_out
+    total = acc.sum(axis=0)
+    c = vn.shape[1]
+    return total[:, :c] + 1j * total[:, c:], x_out
 
 
 @njit(cache=True, inline="always")
 def _store(s_out, acc, vn, store_s, tid, i, j, value):
-    """S_ij = ``value``: stored, or added to row i of this thread's S @ vn."""
+    """S_ij = ``value``: stored, or added to row i of this thread's S @ vn (``vn`` its real and
+    imaginary parts side by side)."""
     if store_s:
         s_out[i, j] = value
     else:
@@ -375,9 +453,9 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
             j_end = min(n, j0 + TILE)
             # S of the tile (rows I, columns J) and of its transpose (rows J, columns I), stored or
             # multiplied by vn when the tile is done; X of the transpose likewise (see _put_tile_pair)
-            s_ij = np.empty((i_end - i0, j_end - j0), dtype=np.complex128)
-            s_ji = np.empty((j_end - j0, i_end - i0), dtype=np.complex128)
-            x_ji_tile = np.empty((j_end - j0, i_end - i0), dtype=np.complex128)
+            s_ij = np.empty((i_end - i0, j_end - j0))
+            s_ji = np.empty((j_end - j0, i_end - i0))
+            x_ji_tile = np.empty((j_end - j0, i_end - i0))
             # deep water: a row's centroid pairs go through the batched kernel (wave_terms)
             cols = np.empty(TILE, dtype=np.int64)
             brh = np.empty(TILE)
@@ -451,3 +529,108 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                                 qweights, want_d, finite, tab, ftab)
             _store(s_out, acc, vn, store_s, tid, i, j, (s_rankine[i, j] + ws) * M_INV_4PI)
             x_out[i, j] = (x_rankine[i, j] + wx) * M_INV_4PI
+
+
+#: The field point within this many panel radii of the panel's image: the pair may take a finer
+#: rule than the centroid (:func:`_rule`).
+NEAR_RADII = 8.0
+
+
+@njit(cache=True, parallel=True)
+def _near_counts(fpoints, centers, radii, counts):
+    for i in prange(fpoints.shape[0]):
+        c = 0
+        for j in range(centers.shape[0]):
+            d2 = ((fpoints[i, 0] - centers[j, 0]) ** 2 + (fpoints[i, 1] - centers[j, 1]) ** 2
+                  + (fpoints[i, 2] + centers[j, 2]) ** 2)
+            if d2 < (NEAR_RADII * radii[j]) ** 2:
+                c += 1
+        counts[i] = c
+
+
+@njit(cache=True, parallel=True)
+def _near_fill(fpoints, centers, radii, offsets, cols):
+    for i in prange(fpoints.shape[0]):
+        c = offsets[i]
+        for j in range(centers.shape[0]):
+            d2 = ((fpoints[i, 0] - centers[j, 0]) ** 2 + (fpoints[i, 1] - centers[j, 1]) ** 2
+                  + (fpoints[i, 2] + centers[j, 2]) ** 2)
+            if d2 < (NEAR_RADII * radii[j]) ** 2:
+                cols[c] = j
+                c += 1
+
+
+def near_pattern(fpoints: np.ndarray, centers: np.ndarray, radii: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The entries (i, j) whose field point is within :data:`NEAR_RADII` radii of panel j's
+    image in z = 0, in CSR form: (offsets (m + 1,), columns). Frequency-independent."""
+    counts = np.zeros(fpoints.shape[0], dtype=np.int64)
+    _near_counts(fpoints, centers, radii, counts)
+    offsets = np.zeros(fpoints.shape[0] + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    cols = np.empty(int(offsets[-1]), dtype=np.int64)
+    _near_fill(fpoints, centers, radii, offsets, cols)
+    return offsets, cols
+
+
+@njit(cache=True, parallel=True)
+def _near_imaginary(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d, finite,
+                    tab, ftab, offsets, cols, out_s, out_x):
+    for i in prange(fpoints.shape[0]):
+        for e in range(offsets[i], offsets[i + 1]):
+            j = cols[e]
+            d_img = np.sqrt((fpoints[i, 0] - centers[j, 0]) ** 2 + (fpoints[i, 1] - centers[j, 1]) ** 2
+                            + (fpoints[i, 2] + centers[j, 2]) ** 2)
+            rule = _rule(d_img, radii[j], k)
+            gauss_column = k * radii[j] > 0.5
+            if rule == 0 or (rule == 1 and gauss_column):
+                out_s[e] = 0.0
+                out_x[e] = 0.0
+                continue
+            ws, wx = _entry(i, j, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                            want_d, finite, tab, ftab, True)
+            if gauss_column:
+                cs, cx = _gauss(i, j, k, fpoints, fnormals, normals, qpoints, qweights, want_d, finite, tab, ftab, True)
+            else:
+                cs, cx = _accumulate(fpoints[i, 0], fpoints[i, 1], fpoints[i, 2], fnormals[i, 0], fnormals[i, 1],
+                                     fnormals[i, 2], centers[j, 0], centers[j, 1], centers[j, 2], areas[j],
+                                     normals[j, 0], normals[j, 1], normals[j, 2], k, want_d, finite, tab, ftab, True)
+            out_s[e] = (ws - cs) * M_INV_4PI
+            out_x[e] = (wx - cx) * M_INV_4PI
+
+
+def near_imaginary(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d, finite,
+                   tab, ftab, pattern):
+    """The imaginary parts' corrections of the pairs whose rule is finer than their column's.
+
+    The imaginary parts are given in separable form (:mod:`wavebody.green.propagating`) with one
+    rule per column: the panel's Gauss rule where k r > 0.5, else its centroid. The pairs that
+    :func:`_rule` gives a finer rule (a field point near the panel's image) get the difference
+    here, so that every entry's imaginary part takes the same rule as its real part. The two
+    parts of an entry by different rules were measured to lose accuracy against Hulme (1982) on
+    the validation's 1936-panel hemisphere: the Gauss rule for every imaginary part put the surge
+    damping at ka = 8 2.8 % above his value, the centroid for every imaginary part that at ka = 10
+    4.5 % above, both outside the validation's 1e-3 (about 3 %), which one rule per entry meets.
+
+    Parameters are those of :func:`wave_influence`, with ``pattern`` from :func:`near_pattern`.
+
+    Returns
+    -------
+    (S, X) : two scipy.sparse.csr_matrix, float (m, n)
+        Im S and Im X minus their separable parts, -1/4 pi included.
+    """
+    import scipy.sparse
+
+    offsets, cols = pattern
+    out_s = np.empty(cols.size)
+    out_x = np.empty(cols.size)
+    if cols.size:
+        _near_imaginary(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d,
+                        finite, tab, ftab, offsets, cols, out_s, out_x)
+    shape = (fpoints.shape[0], centers.shape[0])
+
+    def csr(values):
+        a = scipy.sparse.csr_matrix((values, cols, offsets), shape=shape)
+        a.eliminate_zeros()
+        return a
+
+    return csr(out_s), csr(out_x)

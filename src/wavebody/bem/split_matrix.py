@@ -1,0 +1,104 @@
+"""A complex influence matrix held as its dense real part and a low-rank imaginary part.
+
+The imaginary part of the free-surface Green function is that of the propagating wave alone, a
+smooth function of rank M (:mod:`wavebody.green.propagating`), so the boundary-element matrices
+are A = R + i P Q^T with R real (m, n) and P (m, M), Q (n, M) real, M a few tens. Held so, the
+matrix takes half the memory of the complex array, and a product with c complex columns costs a
+real product with 2c columns (half the flops and half the memory traffic of the complex one) plus
+O((m + n) M c): what GMRES repeats at every iteration.
+
+Example
+-------
+>>> import numpy as np
+>>> from wavebody.bem.split_matrix import SplitMatrix
+>>> rng = np.random.default_rng(1)
+>>> a = SplitMatrix(rng.standard_normal((5, 5)), rng.standard_normal((5, 2)), rng.standard_normal((5, 2)))
+>>> v = rng.standard_normal((5, 3)) + 1j * rng.standard_normal((5, 3))
+>>> bool(np.allclose(a @ v, a.dense() @ v)), bool(np.allclose(a.rows_times_transpose(v.T), v.T @ a.dense().T))
+(True, True)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["SplitMatrix"]
+
+
+class SplitMatrix:
+    """A = ``real`` + i (``rows`` @ ``cols``.T + ``sparse``), a complex (m, n) matrix.
+
+    Parameters
+    ----------
+    real : (m, n) float array
+        The real part (dense, C order).
+    rows : (m, r) float array
+    cols : (n, r) float array
+        The imaginary part's factors.
+    sparse : (m, n) scipy.sparse matrix, float, optional
+        A sparse part of the imaginary part (the pairs integrated by a finer rule than their
+        column's, :func:`wavebody.bem.wave_matrices.near_imaginary`).
+    """
+
+    ndim = 2
+    dtype = np.dtype(np.complex128)
+
+    def __init__(self, real: np.ndarray, rows: np.ndarray, cols: np.ndarray, sparse=None):
+        real = np.asarray(real, dtype=np.float64)
+        if real.ndim != 2 or rows.shape != (real.shape[0], rows.shape[1]) or cols.shape != (real.shape[1], rows.shape[1]):
+            raise ValueError(f"SplitMatrix: real part {real.shape}, row factors {rows.shape} and column factors "
+                             f"{cols.shape} do not fit")
+        if sparse is not None and sparse.shape != real.shape:
+            raise ValueError(f"SplitMatrix: real part {real.shape} and sparse part {sparse.shape} do not fit")
+        self.real = real
+        self.rows = np.asarray(rows, dtype=np.float64)
+        self.cols = np.asarray(cols, dtype=np.float64)
+        self.sparse = None if sparse is None else sparse.tocsr()
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.real.shape
+
+    def imag(self) -> np.ndarray:
+        """The imaginary part, dense (m, n)."""
+        out = self.rows @ self.cols.T
+        if self.sparse is not None:
+            coo = self.sparse.tocoo()
+            np.add.at(out, (coo.row, coo.col), coo.data)
+        return out
+
+    def dense(self, shift: float = 0.0) -> np.ndarray:
+        """The complex (m, n) array (plus ``shift`` on the diagonal)."""
+        out = np.empty(self.shape, dtype=np.complex128)
+        out.real = self.real
+        out.imag = self.imag()
+        if shift != 0.0:
+            out[np.diag_indices(min(self.shape))] += shift
+        return out
+
+    def __matmul__(self, v: np.ndarray) -> np.ndarray:
+        """A @ v for (n,) or (n, c) ``v``."""
+        v = np.asarray(v)
+        if v.ndim == 1:
+            return (self @ v[:, None])[:, 0]
+        return self.rows_times_transpose(v.T).T
+
+    def rows_times_transpose(self, v: np.ndarray) -> np.ndarray:
+        """v @ A.T for (c, n) ``v`` (GMRES's row-major Krylov vectors): (c, m), C order.
+
+        With v = a + i b: v A^T = a R^T - b Q P^T + i (b R^T + a Q P^T), the real part R times
+        a and b stacked (one real product of 2c rows; this layout, the rows of R^T read
+        contiguously, measured 10-25 % faster than R times the columns of v^T viewed as floats)."""
+        v = np.asarray(v)
+        c = v.shape[0]
+        stacked = np.empty((2 * c, v.shape[1]))
+        stacked[:c] = v.real
+        stacked[c:] = v.imag
+        big = stacked @ self.real.T  # (2c, m): a R^T, b R^T
+        low = (stacked @ self.cols) @ self.rows.T  # (2c, m): a Q P^T, b Q P^T
+        if self.sparse is not None:
+            low += (self.sparse @ stacked.T).T
+        out = np.empty((c, self.shape[0]), dtype=np.complex128)
+        np.subtract(big[:c], low[c:], out=out.real)
+        np.add(big[c:], low[:c], out=out.imag)
+        return out
