@@ -13,7 +13,8 @@ within a few panel radii (the logarithmic singularity of the wave term at the fr
 
 Only the real parts are formed here, into real arrays: the imaginary part of the wave term (the
 propagating wave, smooth and of low rank) is given in separable form by
-:mod:`wavebody.green.propagating` over every panel's 2 x 2 Gauss rule.
+:mod:`wavebody.green.propagating` with one rule per column (the one its distant pairs take), and
+:func:`near_imaginary` gives the sparse correction of the pairs with a finer rule.
 """
 
 from __future__ import annotations

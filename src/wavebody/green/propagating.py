@@ -25,8 +25,9 @@ e^{ix\cos\alpha}\,d\alpha` (Jacobi-Anger):
 super-exponentially once :math:`M > kR`: :func:`directions_needed` takes the smallest even
 :math:`M` with :math:`|J_M(k D)| < 10^{-16}`, :math:`D` the largest horizontal distance. With
 :math:`M` even, the directions :math:`l` and :math:`l + M/2` are complex conjugates, so the
-imaginary parts of the influence matrices (the same panel rule as the real parts' Gauss rule,
-collocation points as rows) are real matrices of rank :math:`M`, :math:`\mathrm{Im}\,A = P Q^T`:
+imaginary parts of the influence matrices (collocation points as rows, each column integrated by
+one rule: quadrature points :math:`\boldsymbol\xi_q` and weights :math:`w_q`) are real matrices of
+rank :math:`M`, :math:`\mathrm{Im}\,A = P Q^T`:
 
 .. math::
 
@@ -38,9 +39,12 @@ and the normal derivatives (:math:`\partial/\partial n_\xi` for the dipole matri
 formulation, :math:`\mathbf{n}_i\cdot\nabla_x` for the source formulation) differentiate the
 factor of their own point: :math:`Z \to n_z Z' \mp ik(\mathbf{e}_l\cdot\mathbf{n}_h)Z`.
 
-A matrix product with the imaginary part then costs :math:`O((m + n) M)` per column instead of
-:math:`O(mn)`, and the kernel of the pairs (:mod:`wavebody.bem.wave_matrices`) forms the real
-parts only: the dense matrices are real (half the memory and half the cost of every product).
+(The solver takes for each column the rule that its real part takes for the distant pairs, and
+corrects the few pairs with a finer rule by a sparse matrix:
+:func:`wavebody.bem.wave_matrices.near_imaginary`.) A matrix product with the imaginary part then
+costs :math:`O((m + n) M)` per column instead of :math:`O(mn)`, and the kernel of the pairs
+(:mod:`wavebody.bem.wave_matrices`) forms the real parts only: the dense matrices are real (half
+the memory and half the cost of every product).
 
 Example
 -------
