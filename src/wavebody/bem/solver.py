@@ -197,8 +197,6 @@ class _Block:
 
         The matrices are complex arrays, or with ``split`` :class:`~wavebody.bem.split_matrix.SplitMatrix`
         (real part and the imaginary part's factors: half the memory, half the cost of a product)."""
-        from wavebody.bem.split_matrix import SplitMatrix
-
         f, s = self.field, self.src
         s_re, x_re = self._wave(k, f.centers, f.normals, s.centers, s.normals, s.areas, s.radii, s.corners, s.qpoints,
                                 s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab,
@@ -222,14 +220,17 @@ def _dense(a) -> np.ndarray:
     return out
 
 
-def _expansion_disk(points: Sequence[np.ndarray], given: tuple[np.ndarray, float] | None) -> tuple[np.ndarray, float]:
+def _expansion_disk(points: Sequence[np.ndarray], given: tuple[np.ndarray, float] | None = None,
+                    center: np.ndarray | None = None) -> tuple[np.ndarray, float]:
     """(centre, radius) of a horizontal disk holding ``points`` (the plane-wave expansion of the
-    imaginary parts): ``given``, checked, or the centre of their horizontal bounding box."""
+    imaginary parts): ``given``, checked, or about ``center`` (by default the centre of their
+    horizontal bounding box)."""
     xy = np.concatenate([np.asarray(p)[:, :2] for p in points])
     if given is None:
-        center = 0.5 * (xy.min(axis=0) + xy.max(axis=0)) if xy.size else np.zeros(2)
+        if center is None:
+            center = 0.5 * (xy.min(axis=0) + xy.max(axis=0)) if xy.size else np.zeros(2)
         reach = float(np.sqrt(((xy - center) ** 2).sum(axis=1).max())) if xy.size else 0.0
-        return center, reach
+        return np.asarray(center, dtype=float), reach
     center, reach = np.asarray(given[0], dtype=float), float(given[1])
     far = float(np.sqrt(((xy - center) ** 2).sum(axis=1).max())) if xy.size else 0.0
     if far > reach * (1.0 + 1e-9) + 1e-12:
@@ -637,9 +638,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
 
     # one plane-wave expansion of the imaginary parts for every block (the lid's extended system
     # combines their factors): a disk about the symmetry axis, or about the hull's bounding box
-    outline = np.concatenate([mesh.vertices] + ([lid.vertices] if use_lid and lid is not None else []))[:, :2]
-    centre = np.zeros(2) if sym is not None else 0.5 * (outline.min(axis=0) + outline.max(axis=0))
-    disk = (centre, float(np.sqrt(((outline - centre) ** 2).sum(axis=1).max())))
+    disk = _expansion_disk([mesh.vertices] + ([lid.vertices] if use_lid and lid is not None else []),
+                           center=np.zeros(2) if sym is not None else None)
     if sym is not None:
         reduced = PanelArrays.from_mesh(sym.reduced(mesh))
         hull = _SymmetricBlock(reduced, reduced, sym, want_d, water_depth, keep_parts=limits, plane_waves=disk)

@@ -37,6 +37,9 @@ M_INV_4PI = -1.0 / FOUR_PI
 #: 64 1.8 x (with complex tiles: three 128 x 128 buffers of 256 KB each, past malloc's mmap
 #: threshold: fresh pages, faulted in, for every tile)
 TILE = 64
+#: The field point within this many panel radii of the panel's image: the pair may take a finer
+#: rule than the centroid (:func:`_rule`).
+NEAR_RADII = 8.0
 _G = 0.5 / np.sqrt(3.0)
 
 
@@ -141,7 +144,7 @@ def _rule(d_img, rj, k):
     wavelength: k r > 0.5), 2 its 4 x 4 subdivision (within 3 radii)."""
     if d_img < 3.0 * rj:
         return 2
-    if d_img < 8.0 * rj or k * rj > 0.5:
+    if d_img < NEAR_RADII * rj or k * rj > 0.5:
         return 1
     return 0
 
@@ -521,7 +524,7 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
         for j in range(n):
             rj = radii[j]
             d_img = np.sqrt((xi - centers[j, 0]) ** 2 + (yi - centers[j, 1]) ** 2 + (zi + centers[j, 2]) ** 2)
-            if d_img >= 8.0 * rj and k * rj <= 0.5:  # the centroid rule of _entry, here without a call
+            if _rule(d_img, rj, k) == 0:  # the centroid rule of _entry, here without a call
                 ws, wx = _accumulate(xi, yi, zi, fnormals[i, 0], fnormals[i, 1], fnormals[i, 2], centers[j, 0],
                                      centers[j, 1], centers[j, 2], areas[j], normals[j, 0], normals[j, 1],
                                      normals[j, 2], k, want_d, finite, tab, ftab)
@@ -531,10 +534,6 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
             _store(s_out, acc, vn, store_s, tid, i, j, (s_rankine[i, j] + ws) * M_INV_4PI)
             x_out[i, j] = (x_rankine[i, j] + wx) * M_INV_4PI
 
-
-#: The field point within this many panel radii of the panel's image: the pair may take a finer
-#: rule than the centroid (:func:`_rule`).
-NEAR_RADII = 8.0
 
 
 @njit(cache=True, parallel=True)
