@@ -190,6 +190,26 @@ def run(solver, case, panels, depth, nfreq, repeat, symmetry="none", bare=False)
     return {"error": msg[:60]}
 
 
+def _memory_model(memory: dict) -> None:
+    """Fit MB+ = a (16 N^2 bytes) + b N over the sizes of each case solved by GMRES (N >= 1500; the
+    LU below keeps a complex N x N matrix and its factors): a in complex N x N matrices (the
+    floor: at most 2, plus O(N)), b in KB per panel (the Krylov basis, the allocator)."""
+    rows = []
+    for (case, depth, symmetry), points in memory.items():
+        big = sorted({n: mb for n, mb in points if n >= 1500}.items())
+        if len(big) < 2 or symmetry != "none":
+            continue
+        n = np.array([p[0] for p in big], dtype=float)
+        mb = np.array([p[1] for p in big])
+        design = np.stack([16.0 * n**2 / 2**20, n / 1024.0], axis=1)  # columns: complex N^2 in MB, N in KB
+        (a, b), *_ = np.linalg.lstsq(design, mb, rcond=None)
+        rows.append(f"  {case:<11}{depth:>6} N = {', '.join(str(int(v)) for v in n)}: "
+                    f"a = {a:.2f} complex N x N matrices, b = {b:.1f} KB per panel")
+    if rows:
+        print("\nwavebody's peak memory above the baseline, MB+ = a (16 N^2 B) + b N (least squares, N >= 1500):")
+        print("\n".join(rows))
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--quick", action="store_true", help="one small case, 2 frequencies, 1 repeat")
@@ -235,6 +255,7 @@ def main(argv=None):
     print(header)
     print("-" * len(header))
     times = {}
+    memory = {}  # (case, depth, symmetry) -> [(panels, MB+)]
     for case, n, depth, symmetry in cases:
         wb = run("wavebody", case, n, depth, nfreq, repeat, symmetry)
         if wb.get("error") == "no symmetry":
@@ -254,10 +275,13 @@ def main(argv=None):
               f"{over:>6} | {f(wb, 'a33_err', '.2%'):>10}{f(cp, 'a33_err', '.2%'):>12}"
               + (f" | {f(bare, 'time', '.3f'):>7}{bare_ratio:>11}" if args.bare else ""))
         times[(case, n, symmetry, depth)] = wb.get("time")
+        if "solver_mb" in wb:
+            memory.setdefault((case, depth, wb.get("planes", symmetry)), []).append((wb["panels"], wb["solver_mb"]))
         if "error" in wb:
             print("  wavebody failed:", wb["error"])
         if "error" in cp and cp["error"] != "n/a":
             print("  capytaine failed:", cp["error"])
+    _memory_model(memory)
     finite = [(key, t) for key, t in times.items() if key[3] != "inf" and t]
     if finite:
         print("\nwavebody, finite depth over deep water on the same mesh (s/freq ratio):")

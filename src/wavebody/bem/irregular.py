@@ -67,18 +67,26 @@ def _waterplane_area(hull: Mesh) -> float:
     return abs(float(-np.sum(hull.normals[:, 2] * hull.areas)))
 
 
-def _influence(field_points: np.ndarray, field_normals: np.ndarray, src: Mesh, water_depth: float):
-    """(S, D): integrals over the panels of ``src`` of 1/r and d(1/r)/dn_src, at ``field_points``."""
+def _influence(field_points: np.ndarray, field_normals: np.ndarray, src: Mesh, water_depth: float,
+               want_d: bool = True):
+    """(S, D): integrals over the panels of ``src`` of 1/r and d(1/r)/dn_src, at ``field_points``
+    (D None unless ``want_d``)."""
     from wavebody.bem.panels import PanelArrays
-    from wavebody.bem.rankine_matrices import rankine_influence
+    from wavebody.bem.rankine_matrices import rankine_influence, rankine_sources
 
     p = PanelArrays.from_mesh(src)
-    args = (np.ascontiguousarray(field_points), np.ascontiguousarray(field_normals), p.centers, p.normals,
-            p.corners, p.radii, p.qpoints, p.qweights)
+    points = np.ascontiguousarray(field_points)
+    if not want_d:
+        geometry = (points, p.centers, p.normals, p.corners, p.radii, p.qpoints, p.qweights)
+        s = rankine_sources(*geometry)
+        if np.isfinite(water_depth):
+            s += rankine_sources(*geometry, True, -float(water_depth))
+        return s, None
+    args = (points, np.ascontiguousarray(field_normals), p.centers, p.normals, p.corners, p.radii, p.qpoints,
+            p.qweights)
     s, d = rankine_influence(*args, False, 0.0, True)
     if np.isfinite(water_depth):
-        s_b, d_b = rankine_influence(*args, True, -float(water_depth), True)
-        s, d = s + s_b, d + d_b
+        rankine_influence(*args, True, -float(water_depth), True, add_to=(s, d))
     return s, d
 
 
@@ -117,7 +125,7 @@ def _reduced(hull: Mesh, lid: Mesh, lid_size: float | None):
 
 
 def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: float | None = None,
-                          lid: Mesh | None = None, hull_sources: np.ndarray | None = None) -> np.ndarray:
+                          lid: Mesh | None = None) -> np.ndarray:
     """The irregular wavenumbers K = omega^2 / g (1/m) of ``hull``, sorted, up to ``k_max``.
 
     Parameters
@@ -133,9 +141,6 @@ def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: flo
         Panels covering the whole interior waterplane; by default
         :func:`wavebody.mesh.lid.lid_mesh` with no margin, cells the size of the waterline edges
         (at most about :data:`MAX_LID_PANELS` of them).
-    hull_sources : (n, n) float, optional
-        The hull's own 1/r panel integrals at its centroids, if already computed (the solver's
-        Rankine matrix); saves one assembly.
 
     Returns
     -------
@@ -163,37 +168,36 @@ def irregular_wavenumbers(hull: Mesh, *, water_depth: float = np.inf, k_max: flo
     if np.any(lid.normals[:, 2] < 0):  # orient the lid up (outward of the interior region)
         lid = lid.flipped() if np.all(lid.normals[:, 2] < 0) else lid
     sym, hull, lid = _reduced(hull, lid, lid_size)
-    if sym is not None:
-        hull_sources = None
     lid_normals = np.tile([0.0, 0.0, 1.0], (lid.nb_faces, 1))
     hull_normals = -hull.normals  # outward normal of the interior region
 
-    def blocks(points, normals, src):
+    def blocks(points, normals, src, want_d=True):
         """Per character: sum_g conj(chi(g)) (S, D) of ``src`` at the moved points g x."""
         if sym is None:
-            return [_influence(points, normals, src, water_depth)]
+            return [_influence(points, normals, src, water_depth, want_d)]
         moved = np.concatenate(sym.images(points))
-        s, d = _influence(moved, np.concatenate(sym.images(normals)), src, water_depth)
+        s, d = _influence(moved, np.concatenate(sym.images(normals)), src, water_depth, want_d)
         shape = (sym.order, points.shape[0], src.nb_faces)
-        s, d = sym.combine(s.reshape(shape)), sym.combine(d.reshape(shape))
+        s = sym.combine(s.reshape(shape))
+        d = sym.combine(d.reshape(shape)) if want_d else [None] * len(s)
         return list(zip(s, d))
 
-    # rows: hull collocation points; columns: hull panels (with normals reversed) or lid panels
-    if hull_sources is not None and not np.isfinite(water_depth):
-        ss = [(hull_sources, None)]
-    else:  # made here: the LU may overwrite it, the dipole part is not needed
-        ss = [(s, None) for s, _ in blocks(hull.centers, hull_normals, hull)]
+    # rows: hull collocation points; columns: hull panels (with normals reversed) or lid panels.
+    # Memory: the hull's source matrix, N x N in all (each block factored in place), and the
+    # lid's blocks, N x L
+    ss = [s for s, _ in blocks(hull.centers, hull_normals, hull, want_d=False)]
+    ls = blocks(lid.centers, lid_normals, hull, want_d=False)
     sl = blocks(hull.centers, hull_normals, lid)
-    ls = blocks(lid.centers, lid_normals, hull)
     ll = blocks(lid.centers, lid_normals, lid)
     found = []
-    for (s_ss, _), (s_sl, d_sl), (s_ls, _), (s_ll, d_ll) in zip(ss, sl, ls, ll):
-        # d_sl is the derivative along the lid panels' own normals (+z after the orientation above)
-        lu = scipy.linalg.lu_factor(s_ss, check_finite=False, overwrite_a=s_ss is not hull_sources)
-        # S_LS S_SS^-1 by one transposed solve (the lid's rows), rather than S_SS^-1 D_SL and
+    for s_ss, (s_sl, d_sl), (s_ls, _), (s_ll, d_ll) in zip(ss, sl, ls, ll):
+        # LU of S_SS^T in place (its transpose is in Fortran order: LAPACK's own, no copy), then
+        # S_LS S_SS^-1 by one solve with the lid's rows, rather than S_SS^-1 D_SL and
         # S_SS^-1 S_SL (twice as many columns): the barge's 2052 hull panels and 300 lid cells,
         # 0.12-0.19 -> 0.06-0.08 s
-        t_ls = scipy.linalg.lu_solve(lu, s_ls.T, trans=1, check_finite=False).T
+        lu = scipy.linalg.lu_factor(s_ss.T, check_finite=False, overwrite_a=True)
+        t_ls = scipy.linalg.lu_solve(lu, s_ls.T, check_finite=False).T
+        # d_sl is the derivative along the lid panels' own normals (+z after the orientation above)
         p = 2.0 * np.pi * np.eye(s_ll.shape[0]) + d_ll - t_ls @ d_sl
         q = s_ll - t_ls @ s_sl
         # q (a single-layer operator on the lid, reduced by the hull) is well conditioned: a

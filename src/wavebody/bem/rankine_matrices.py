@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from wavebody.green.rankine import panel_integrals
+from wavebody.green.rankine import EXACT_RADIUS_FACTOR, panel_integrals
 
 
 def rankine_influence(fpoints, fnormals, centers, normals, corners, radii, qpoints, qweights, mirror, z_plane,
@@ -72,6 +72,40 @@ def _rankine_kernel(fpoints, fnormals, centers, normals, corners, radii, qpoints
             else:
                 s[i, j] = out[0]
                 x[i, j] = xv
+
+
+def rankine_sources(fpoints, centers, normals, corners, radii, qpoints, qweights, mirror=False, z_plane=0.0):
+    """S alone (as :func:`rankine_influence`, no X): the (m, n) float integrals of 1/r over the
+    panels at ``fpoints`` (mirrored in z = ``z_plane`` with ``mirror``). The far pairs take the
+    Gauss rule of 1/r only: on the barge's 2052 panels 0.6 x the time of S and D together."""
+    s = np.empty((fpoints.shape[0], centers.shape[0]))
+    _source_kernel(fpoints, centers, normals, corners, radii, qpoints, qweights, mirror, z_plane, s)
+    return s
+
+
+@njit(cache=True, parallel=True)
+def _source_kernel(fpoints, centers, normals, corners, radii, qpoints, qweights, mirror, z_plane, s):
+    """Fill ``s``: see :func:`rankine_sources`."""
+    for i in prange(fpoints.shape[0]):
+        out = np.empty(5)
+        px = fpoints[i, 0]
+        py = fpoints[i, 1]
+        pz = 2.0 * z_plane - fpoints[i, 2] if mirror else fpoints[i, 2]
+        for j in range(centers.shape[0]):
+            dx = px - centers[j, 0]
+            dy = py - centers[j, 1]
+            dz = pz - centers[j, 2]
+            if dx * dx + dy * dy + dz * dz > (EXACT_RADIUS_FACTOR * radii[j]) ** 2:  # panel_integrals' Gauss rule
+                v = 0.0
+                for q in range(qweights.shape[1]):
+                    rx = px - qpoints[j, q, 0]
+                    ry = py - qpoints[j, q, 1]
+                    rz = pz - qpoints[j, q, 2]
+                    v += qweights[j, q] * (1.0 / np.sqrt(rx * rx + ry * ry + rz * rz))
+                s[i, j] = v
+            else:
+                panel_integrals(px, py, pz, j, corners, normals, centers, radii, qpoints, qweights, out)
+                s[i, j] = out[0]
 
 
 def rankine_matrices(centers, normals, corners, radii, qpoints, qweights, want_d):

@@ -131,8 +131,7 @@ class _Block:
     """
 
     def __init__(self, field: PanelArrays, src: PanelArrays, want_d: bool, water_depth: float,
-                 keep_parts: bool = False, pair_symmetric: bool = False,
-                 on_source: Callable[[np.ndarray], None] | None = None, rotation_order: int = 0,
+                 keep_parts: bool = False, pair_symmetric: bool = False, rotation_order: int = 0,
                  plane_waves: tuple[np.ndarray, float] | None = None):
         from wavebody.bem.wave_matrices import wave_influence
 
@@ -148,8 +147,6 @@ class _Block:
         args = (field.centers, field.normals, src.centers, src.normals, src.corners, src.radii, src.qpoints,
                 src.qweights)
         s_r, x_r = rankine_influence(*args, False, 0.0, want_d)
-        if on_source is not None:  # the source part alone (the irregular-frequency estimate), before the images
-            on_source(s_r)
         if keep_parts:  # the zero- and infinite-frequency limits need the source and its image apart
             s_b, x_b = rankine_influence(*args, True, 0.0, want_d)
             self.parts = (s_r, s_b, x_r, x_b)
@@ -573,7 +570,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     RawResults
     """
     from wavebody.bem.wave_matrices import placeholder_finite_depth_table
-    from wavebody.bem.irregular import irregular_wavenumbers, stands_on_bed
+    from wavebody.bem.irregular import irregular_wavenumbers
     from wavebody.green.finite_depth import prepare_finite_depth
     from wavebody.green.infinite_depth import load_deep_water_table
     from wavebody.mesh.lid import lowest_irregular_wavenumber, waterline_loops
@@ -630,12 +627,10 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     # the irregular-frequency estimate: a diagnostic, and where the lid is used it decides where
     estimate = (diagnostics or use_lid) and k_top >= k_lid
     irregular = np.zeros(0)
-
-    def estimate_irregular(hull_sources: np.ndarray | None) -> None:
-        nonlocal irregular
-        irregular = irregular_wavenumbers(mesh, water_depth=water_depth, k_max=1.2 * k_top,
-                                          hull_sources=hull_sources)
-
+    # the estimate before the hull's matrices: its own source matrix (factored in place) is then
+    # the only N x N array (peak memory)
+    if estimate:
+        irregular = irregular_wavenumbers(mesh, water_depth=water_depth, k_max=1.2 * k_top)
     # one plane-wave expansion of the imaginary parts for every block (the lid's extended system
     # combines their factors): a disk about the symmetry axis, or about the hull's bounding box
     disk = _expansion_disk([mesh.vertices] + ([lid.vertices] if use_lid and lid is not None else []),
@@ -643,16 +638,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     if sym is not None:
         reduced = PanelArrays.from_mesh(sym.reduced(mesh))
         hull = _SymmetricBlock(reduced, reduced, sym, want_d, water_depth, keep_parts=limits, plane_waves=disk)
-        if estimate:
-            estimate_irregular(None)
     else:
-        # the estimate reuses the hull's 1/r integrals (before the images are added to them), unless
-        # the hull stands on the sea bed (its interior problem then has the bed image too)
-        reuse = estimate and not stands_on_bed(mesh, water_depth)
-        hull = _Block(p, p, want_d, water_depth, keep_parts=limits, pair_symmetric=True,
-                      on_source=estimate_irregular if reuse else None, plane_waves=disk)
-        if estimate and not reuse:
-            estimate_irregular(None)
+        hull = _Block(p, p, want_d, water_depth, keep_parts=limits, pair_symmetric=True, plane_waves=disk)
     lid_panels = None
     blocks: dict = {}  # the lid's influence blocks, made when a frequency first needs them
 
