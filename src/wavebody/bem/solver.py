@@ -296,11 +296,55 @@ class _SymmetricBlock:
         return [(-s[c] / (4 * np.pi), -x[c] / (4 * np.pi)) for c in range(self.shape[0])]
 
     def matrices(self, k: float, tab, ftab) -> list[tuple[np.ndarray, np.ndarray]]:
-        """[(S_chi, X_chi)] for every character chi, at the quadrature wavenumber ``k``."""
-        per_block = [b.matrices(k, tab, ftab) for b in self.blocks]
-        s = self._combined([m[0] for m in per_block])
-        x = self._combined([m[1] for m in per_block])
-        return [(s[c], x[c]) for c in range(self.shape[0])]
+        """[(S_chi, X_chi)] for every character chi, at the quadrature wavenumber ``k``.
+
+        Each block's matrices come split (real part, low-rank and sparse imaginary parts): the
+        character sums are taken of the real parts and of the row factors (the column factors are
+        the source panels', shared by every image), and the complex matrices are formed once, per
+        character (the cylinder's quarter, 497 panels: 43 -> about 18 ms per frequency, and no stack
+        of the images' complex matrices)."""
+        per_block = [b.matrices(k, tab, ftab, split=True) for b in self.blocks]
+        s = self._combined_split([m[0] for m in per_block])
+        x = self._combined_split([m[1] for m in per_block])
+        return list(zip(s, x))
+
+    def _combined_split(self, mats: list) -> np.ndarray:
+        """The (|G|, m, n) complex character sums of the blocks' SplitMatrix (stacked in group order)."""
+        order, m, n = self.shape
+        cols = mats[0].cols
+        if not all(np.array_equal(a.cols, cols) for a in mats[1:]):  # one expansion for all: never expected
+            raise SolverError("internal: the images' blocks have different column factors")
+        rows = self.sym.combine(np.concatenate([a.rows for a in mats], axis=0).reshape(order, m, -1))
+        low = np.matmul(rows, cols.T)  # (|G|, m, n): the separable imaginary parts' character sums
+        sparse = []  # per image with a sparse correction: (image, flat index in (m, n), values)
+        first = 0
+        for a in mats:
+            if a.sparse is not None and a.sparse.nnz:
+                coo = a.sparse.tocoo()
+                sparse.append((first + coo.row // m, (coo.row % m) * n + coo.col, coo.data))
+            first += a.shape[0] // m
+        real = np.concatenate([a.real for a in mats], axis=0).reshape(self.shape)
+        if isinstance(self.sym, Rotation):
+            # complex characters (an FFT over the images): the real parts and the sparse imaginary
+            # corrections in one complex stack, transformed at once
+            stack = real.astype(np.complex128)
+            for image, flat, values in sparse:
+                stack.reshape(order, -1)[image, flat] += 1j * values  # one entry per (image, pair)
+            out = self.sym.combine(stack)
+            low *= 1j
+            out += low
+            return out
+        # real characters (mirror planes): real sums, the complex matrices formed once; the sparse
+        # corrections on the union of their patterns, (|G|, u), summed like the dense parts
+        out = np.empty(self.shape, dtype=np.complex128)
+        out.real = self.sym.combine(real)
+        out.imag = low
+        if sparse:
+            where, column = np.unique(np.concatenate([f for _, f, _ in sparse]), return_inverse=True)
+            per_image = np.zeros((order, where.size))
+            per_image[np.concatenate([i for i, _, _ in sparse]), column] = np.concatenate([v for _, _, v in sparse])
+            out.reshape(order, -1)[:, where] += 1j * self.sym.combine(per_image)
+        return out
 
 
 def _parts(matrices) -> list:

@@ -26,7 +26,8 @@ import numpy as np
 from numba import njit, prange
 
 from wavebody.green.bessel import j0j1
-from wavebody.green.finite_depth import finite_depth_term, prepare_finite_depth
+from wavebody.green.finite_depth import (MAX_TERMS, finite_depth_term, finite_depth_term_rows, prepare_finite_depth,
+                                         vertical_rows)
 from wavebody.green.infinite_depth import wave_term, wave_terms
 
 FOUR_PI = 4.0 * np.pi
@@ -97,15 +98,21 @@ def _kernel_real(rh, zi, qz, k, finite, tab, ftab):
         hh, h_r, h_z, h_zeta = finite_depth_term(rh, zi, qz, ftab[0], ftab[1], ftab[2], ftab[3], ftab[4], ftab[5],
                                                  ftab[6], ftab[7], ftab[8], ftab[9], ftab[10], ftab[11], ftab[12],
                                                  ftab[13], ftab[14])
-        # the sea-bed image 1/r2 is integrated exactly elsewhere: remove it here
-        dz2 = zi + qz + 2.0 * ftab[2]
-        r2 = np.sqrt(rh * rh + dz2 * dz2)
-        ir3 = 1.0 / (r2 * r2 * r2)
-        return hh.real - 1.0 / r2, h_r.real + rh * ir3, h_z.real + dz2 * ir3, h_zeta.real + dz2 * ir3
+        return _finite_real(hh, h_r, h_z, h_zeta, rh, zi, qz, ftab[2])
     big_x = k * rh
     big_y = -k * (zi + qz)
     f, fx = wave_term(big_x, big_y, tab[0], tab[1], tab[2], tab[3])
     return _deep_parts(k, np.sqrt(big_x * big_x + big_y * big_y), f, fx)
+
+
+@njit(cache=True, inline="always")
+def _finite_real(hh, h_r, h_z, h_zeta, rh, zi, qz, h):
+    """The real parts of the finite-depth term H and its R, z, zeta derivatives less the sea-bed
+    image 1/r2 (integrated exactly elsewhere)."""
+    dz2 = zi + qz + 2.0 * h
+    r2 = np.sqrt(rh * rh + dz2 * dz2)
+    ir3 = 1.0 / (r2 * r2 * r2)
+    return hh.real - 1.0 / r2, h_r.real + rh * ir3, h_z.real + dz2 * ir3, h_zeta.real + dz2 * ir3
 
 
 @njit(cache=True, inline="always")
@@ -413,6 +420,54 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
     m = fpoints.shape[0]
     n = centers.shape[0]
     store_s = vn.shape[1] == 0
+    if rotation_order >= 2 and finite:
+        # finite depth: tasks (i, j), each over the rotations p = 1 ... n_rot // 2 (entry (p, i, j)
+        # paired with (n_rot - p, j, i) as below): the depths of the pair are those of every
+        # rotation, so the fits' vertical sums are made once per task (vertical_rows) and each
+        # rotation costs their radial sums only
+        n_rot = rotation_order
+        half = n_rot // 2
+        for t in prange(n * n):
+            tid = numba.get_thread_id()
+            i = t // n
+            j = t % n
+            rows = np.empty((2, 3, 3, MAX_TERMS))
+            made = False
+            for p in range(1, half + 1):
+                q = n_rot - p
+                ri = (p - 1) * n + i
+                rj = (q - 1) * n + j
+                if p == q and j <= i:
+                    if j == i:  # its own partner
+                        ws, wx = _entry(ri, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
+                                        qweights, want_d, finite, tab, ftab)
+                        _store(s_out, acc, vn, store_s, tid, ri, i, (s_rankine[ri, i] + ws) * M_INV_4PI)
+                        x_out[ri, i] = (x_rankine[ri, i] + wx) * M_INV_4PI
+                    continue  # j < i: the task (j, i) has the pair
+                if not _is_centroid_pair(ri, j, i, k, fpoints, centers, radii):
+                    _pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
+                          qweights, s_rankine, x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn, store_s,
+                          tid)
+                    continue
+                if not made:
+                    vertical_rows(fpoints[ri, 2], centers[j, 2], ftab[2], ftab[6], ftab[7], ftab[10], rows)
+                    made = True
+                dx = fpoints[ri, 0] - centers[j, 0]
+                dy = fpoints[ri, 1] - centers[j, 1]
+                rh = np.sqrt(dx * dx + dy * dy)
+                hh, h_r, h_z, h_zeta = finite_depth_term_rows(rh, fpoints[ri, 2], centers[j, 2], rows, ftab[0], ftab[1],
+                                                              ftab[2], ftab[3], ftab[4], ftab[5], ftab[6], ftab[7],
+                                                              ftab[8], ftab[9], ftab[10], ftab[11], ftab[12], ftab[13],
+                                                              ftab[14])
+                val, d_r, d_z, d_zeta = _finite_real(hh, h_r, h_z, h_zeta, rh, fpoints[ri, 2], centers[j, 2], ftab[2])
+                w_ij, y_ij, w_ji, y_ji = _centroid_pair_from(ri, j, rj, i, dx, dy, rh, val, d_r, d_z, d_zeta, fpoints,
+                                                             fnormals, centers, normals, areas, want_d)
+                v_ij, x_ij, v_ji, x_ji = _with_rankine(ri, j, rj, i, w_ij, y_ij, w_ji, y_ji, s_rankine, x_rankine)
+                _store(s_out, acc, vn, store_s, tid, ri, j, v_ij)
+                x_out[ri, j] = x_ij
+                _store(s_out, acc, vn, store_s, tid, rj, i, v_ji)
+                x_out[rj, i] = x_ji
+        return
     if rotation_order >= 2:
         # tasks (p, i), p = 1 ... n_rot // 2: row i of rotation p against every column j, paired with
         # row j of rotation n_rot - p against column i (rotation n_rot / 2 is its own partner)

@@ -201,6 +201,8 @@ __all__ = [
     "prepare_finite_depth",
     "finite_depth_term",
     "finite_depth_term_arrays",
+    "finite_depth_term_rows",
+    "vertical_rows",
     "KH_MIN",
     "KH_MAX",
 ]
@@ -763,6 +765,73 @@ def _vertical(kappa, inv_c, e2, big, zz):
 
 
 @njit(inline="always", **_JIT)
+def _vertical_amplitudes(zz, zt, meta):
+    """amp Z(z) Z(zeta) and its z and zeta derivatives (h = 1): the propagating mode's factors."""
+    kappa = meta[_M_KAPPA]
+    big = meta[_M_BIGK] != 0.0
+    cz, dcz = _vertical(kappa, meta[_M_INVC], meta[_M_E2], big, zz)
+    ct, dct = _vertical(kappa, meta[_M_INVC], meta[_M_E2], big, zt)
+    amp = meta[_M_AMP]
+    return amp * cz * ct, amp * dcz * ct, amp * cz * dct
+
+
+@njit(inline="always", **_JIT)
+def _radial_patch(rr, meta):
+    """The fit patch of R / h = ``rr`` < R_f, its local coordinate s and the factor of its fitted
+    radial derivatives: (p, s, 2 R / h for the inner patch, fitted in R^2; else 1)."""
+    if rr < meta[_M_RS]:
+        if rr < meta[_M_RIN]:
+            rin = meta[_M_RIN]
+            return 0, 2.0 * rr * rr / (rin * rin) - 1.0, 2.0 * rr  # d(R^2)/dR
+        return 1, 2.0 * (rr - meta[_M_RIN]) / (meta[_M_RS] - meta[_M_RIN]) - 1.0, 1.0
+    return 2, meta[_M_LOGS] * math.log(rr / meta[_M_RS]) - 1.0, 1.0
+
+
+@njit(inline="always", **_JIT)
+def _near_values(rr, zz, zt, p, sr, g1, g1r, g1a, g2, g2r, g2u, pc, pz, pt, meta, dmeta, dlut, drings, dcoef):
+    """H and its R, z, zeta derivatives (h = 1) for R < R_f from the fitted smooth parts of patch
+    ``p`` (S_1, dS_1/ds, dS_1/da0 and S_2, dS_2/ds, dS_2/du at the point; ``sr`` = ds/dR)."""
+    kappa = meta[_M_KAPPA]
+    v = zz - zt
+    dv = 2.0 * v * g2u
+    if p < 2:
+        a0 = -(zz + zt)
+        nu = meta[_M_NU]
+        # bottom image
+        v1 = zz + zt + 2.0
+        q2 = rr * rr + v1 * v1
+        ir2 = 1.0 / math.sqrt(q2)
+        ir23 = ir2 / q2
+        # deep-water-like singular part 2 nu Re F(nu R, nu a0)
+        X = nu * rr
+        Y = nu * a0
+        F, FX = wave_term(X, Y, dmeta, dlut, drings, dcoef)
+        fr = F.real
+        fy = -fr - 1.0 / math.sqrt(X * X + Y * Y)  # Re F_Y
+        bj0, bj1 = j0j1(kappa * rr)
+        hr = ir2 + 2.0 * nu * fr + g1 + g2
+        dr = -rr * ir23 + 2.0 * nu * nu * FX.real + (g1r + g2r) * sr
+        dz_common = -v1 * ir23 - 2.0 * nu * nu * fy - g1a
+        return (complex(hr, pc * bj0), complex(dr, -pc * kappa * bj1), complex(dz_common + dv, pz * bj0),
+                complex(dz_common - dv, pt * bj0))
+    # propagating mode exactly, evanescent modes from the fit
+    bj0, bj1, by0, by1 = jy01(kappa * rr)
+    dzm = v
+    dzp = zz + zt
+    q = rr * rr + dzm * dzm
+    q1 = rr * rr + dzp * dzp
+    ir = 1.0 / math.sqrt(q)
+    ir1 = 1.0 / math.sqrt(q1)
+    ir3 = ir / q
+    ir13 = ir1 / q1
+    hr = -pc * by0 + g1 + g2 - (ir + ir1)
+    dr = pc * kappa * by1 + g1r + g2r + rr * (ir3 + ir13)
+    hz = -pz * by0 - g1a + dv + dzm * ir3 + dzp * ir13
+    ht = -pt * by0 - g1a - dv - dzm * ir3 + dzp * ir13
+    return complex(hr, pc * bj0), complex(dr, -pc * kappa * bj1), complex(hz, pz * bj0), complex(ht, pt * bj0)
+
+
+@njit(inline="always", **_JIT)
 def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, len1, len2, nrows,
                       dmeta, dlut, drings, dcoef):
     r"""Finite-depth wave term :math:`H` and its derivatives.
@@ -792,80 +861,19 @@ def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, len1, len2, 
     zz = z * ih
     zt = zeta * ih
     kappa = meta[_M_KAPPA]
-    amp = meta[_M_AMP]
-    inv_c = meta[_M_INVC]
-    big = meta[_M_BIGK] != 0.0
-    cz, dcz = _vertical(kappa, inv_c, meta[_M_E2], big, zz)
-    ct, dct = _vertical(kappa, inv_c, meta[_M_E2], big, zt)
-    pc = amp * cz * ct
-    pz = amp * dcz * ct
-    pt = amp * cz * dct
+    pc, pz, pt = _vertical_amplitudes(zz, zt, meta)
     if rr < meta[_M_RF]:
         buf = carray(_stack_buffer(96), (96,))  # 3 * MAX_TERMS (a literal for the intrinsic)
         acc = carray(_stack_buffer(96), (96,))  # 3 * max(WIDTH_1, WIDTH_2)
-        a0 = -(zz + zt)
+        _cheb_fill(buf, MAX_TERMS, -(zz + zt) - 1.0, WIDTH_1)
         v = zz - zt
-        u = v * v
-        _cheb_fill(buf, MAX_TERMS, a0 - 1.0, WIDTH_1)
-        _cheb_fill(buf, 2 * MAX_TERMS, 2.0 * u - 1.0, WIDTH_2)
-        if rr < meta[_M_RS]:
-            if rr < meta[_M_RIN]:
-                p = 0
-                rin = meta[_M_RIN]
-                s = 2.0 * rr * rr / (rin * rin) - 1.0
-                sr = 2.0 * rr  # d(R^2)/dR
-            else:
-                p = 1
-                s = 2.0 * (rr - meta[_M_RIN]) / (meta[_M_RS] - meta[_M_RIN]) - 1.0
-                sr = 1.0
-            _cheb_fill(buf, 0, s, c1.shape[2])
-            g1, g1r, g1a = _triple1(c1, p, nrows[0, p], buf, 0, MAX_TERMS, acc)
-            g2, g2r, g2u = _triple2(c2, p, nrows[1, p], buf, 0, 2 * MAX_TERMS, acc)
-            nu = meta[_M_NU]
-            # bottom image
-            v1 = zz + zt + 2.0
-            q2 = rr * rr + v1 * v1
-            ir2 = 1.0 / math.sqrt(q2)
-            ir23 = ir2 / q2
-            # deep-water-like singular part 2 nu Re F(nu R, nu a0)
-            X = nu * rr
-            Y = nu * a0
-            F, FX = wave_term(X, Y, dmeta, dlut, drings, dcoef)
-            fr = F.real
-            fy = -fr - 1.0 / math.sqrt(X * X + Y * Y)  # Re F_Y
-            bj0, bj1 = j0j1(kappa * rr)
-            hr = ir2 + 2.0 * nu * fr + g1 + g2
-            dr = -rr * ir23 + 2.0 * nu * nu * FX.real + (g1r + g2r) * sr
-            dz_common = -v1 * ir23 - 2.0 * nu * nu * fy - g1a
-            dv = 2.0 * v * g2u
-            H = complex(hr, pc * bj0)
-            HR = complex(dr, -pc * kappa * bj1)
-            HZ = complex(dz_common + dv, pz * bj0)
-            HT = complex(dz_common - dv, pt * bj0)
-        else:
-            # propagating mode exactly, evanescent modes from the fit
-            s = meta[_M_LOGS] * math.log(rr / meta[_M_RS]) - 1.0
-            _cheb_fill(buf, 0, s, c1.shape[2])
-            g1, g1r, g1a = _triple1(c1, 2, nrows[0, 2], buf, 0, MAX_TERMS, acc)
-            g2, g2r, g2u = _triple2(c2, 2, nrows[1, 2], buf, 0, 2 * MAX_TERMS, acc)
-            bj0, bj1, by0, by1 = jy01(kappa * rr)
-            dzm = v
-            dzp = zz + zt
-            q = rr * rr + dzm * dzm
-            q1 = rr * rr + dzp * dzp
-            ir = 1.0 / math.sqrt(q)
-            ir1 = 1.0 / math.sqrt(q1)
-            ir3 = ir / q
-            ir13 = ir1 / q1
-            dv = 2.0 * v * g2u
-            hr = -pc * by0 + g1 + g2 - (ir + ir1)
-            dr = pc * kappa * by1 + g1r + g2r + rr * (ir3 + ir13)
-            hz = -pz * by0 - g1a + dv + dzm * ir3 + dzp * ir13
-            ht = -pt * by0 - g1a - dv - dzm * ir3 + dzp * ir13
-            H = complex(hr, pc * bj0)
-            HR = complex(dr, -pc * kappa * bj1)
-            HZ = complex(hz, pz * bj0)
-            HT = complex(ht, pt * bj0)
+        _cheb_fill(buf, 2 * MAX_TERMS, 2.0 * (v * v) - 1.0, WIDTH_2)
+        p, s, sr = _radial_patch(rr, meta)
+        _cheb_fill(buf, 0, s, c1.shape[2])
+        g1, g1r, g1a = _triple1(c1, p, nrows[0, p], buf, 0, MAX_TERMS, acc)
+        g2, g2r, g2u = _triple2(c2, p, nrows[1, p], buf, 0, 2 * MAX_TERMS, acc)
+        H, HR, HZ, HT = _near_values(rr, zz, zt, p, sr, g1, g1r, g1a, g2, g2r, g2u, pc, pz, pt, meta, dmeta, dlut,
+                                     drings, dcoef)
     else:
         x = kappa * rr
         bj0, bj1, by0, by1 = jy01(x)
@@ -913,6 +921,88 @@ def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, len1, len2, 
         HR = complex(dr, di)
         HZ = complex(hz, hzi)
         HT = complex(ht, hti)
+    ih2 = ih * ih
+    return H * ih, HR * ih2, HZ * ih2, HT * ih2
+
+
+@njit(**_JIT)
+def vertical_rows(z, zeta, h, c1, c2, nrows, rows):
+    r"""The fits' sums over their vertical Chebyshev index at (z, zeta), for every patch:
+    ``rows[f, p, o, i]`` = :math:`\sum_j c_f[p, o, i, j] T_j(t_f)` (f = 0: ``c1`` in
+    :math:`a_0`, f = 1: ``c2`` in :math:`u = v^2`), shape (2, 3, 3, MAX_TERMS).
+
+    They depend on the depths alone: points at the same depths and other horizontal distances
+    (the rotated images of a body with a rotational symmetry) then cost
+    :func:`finite_depth_term_rows`, a sum over the radial index only (the tensor sums are most
+    of :func:`finite_depth_term`'s time). The same operations as :func:`_make_triple`'s inner sums.
+    """
+    buf = carray(_stack_buffer(96), (96,))
+    zz = z / h
+    zt = zeta / h
+    v = zz - zt
+    _cheb_fill(buf, MAX_TERMS, -(zz + zt) - 1.0, WIDTH_1)
+    _cheb_fill(buf, 2 * MAX_TERMS, 2.0 * (v * v) - 1.0, WIDTH_2)
+    for p in range(3):
+        for i in range(nrows[0, p]):
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            for j in range(WIDTH_1):
+                w = buf[MAX_TERMS + j]
+                a0 += c1[p, 0, i, j] * w
+                a1 += c1[p, 1, i, j] * w
+                a2 += c1[p, 2, i, j] * w
+            rows[0, p, 0, i] = a0
+            rows[0, p, 1, i] = a1
+            rows[0, p, 2, i] = a2
+        for i in range(nrows[1, p]):
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            for j in range(WIDTH_2):
+                w = buf[2 * MAX_TERMS + j]
+                a0 += c2[p, 0, i, j] * w
+                a1 += c2[p, 1, i, j] * w
+                a2 += c2[p, 2, i, j] * w
+            rows[1, p, 0, i] = a0
+            rows[1, p, 1, i] = a1
+            rows[1, p, 2, i] = a2
+
+
+@njit(inline="always", **_JIT)
+def finite_depth_term_rows(R, z, zeta, rows, K, k, h, meta, roots, bn, c1, c2, len1, len2, nrows, dmeta, dlut,
+                           drings, dcoef):
+    """:func:`finite_depth_term` with the vertical sums ``rows`` of :func:`vertical_rows` at
+    (z, zeta) given (the same values to rounding); beyond the fits (R >= R_f h) the series as there."""
+    ih = 1.0 / h
+    rr = R * ih
+    if rr >= meta[_M_RF]:
+        return finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, len1, len2, nrows, dmeta, dlut,
+                                 drings, dcoef)
+    zz = z * ih
+    zt = zeta * ih
+    pc, pz, pt = _vertical_amplitudes(zz, zt, meta)
+    p, s, sr = _radial_patch(rr, meta)
+    buf = carray(_stack_buffer(32), (32,))  # MAX_TERMS
+    _cheb_fill(buf, 0, s, c1.shape[2])
+    g1 = 0.0
+    g1r = 0.0
+    g1a = 0.0
+    for i in range(nrows[0, p]):
+        w = buf[i]
+        g1 += rows[0, p, 0, i] * w
+        g1r += rows[0, p, 1, i] * w
+        g1a += rows[0, p, 2, i] * w
+    g2 = 0.0
+    g2r = 0.0
+    g2u = 0.0
+    for i in range(nrows[1, p]):
+        w = buf[i]
+        g2 += rows[1, p, 0, i] * w
+        g2r += rows[1, p, 1, i] * w
+        g2u += rows[1, p, 2, i] * w
+    H, HR, HZ, HT = _near_values(rr, zz, zt, p, sr, g1, g1r, g1a, g2, g2r, g2u, pc, pz, pt, meta, dmeta, dlut,
+                                 drings, dcoef)
     ih2 = ih * ih
     return H * ih, HR * ih2, HZ * ih2, HT * ih2
 

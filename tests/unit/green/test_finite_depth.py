@@ -26,8 +26,8 @@ from scipy.optimize import brentq
 
 from wavebody.errors import SolverError
 from wavebody.green.evanescent import evanescent_roots, propagating_root
-from wavebody.green.finite_depth import (FiniteDepthTable, finite_depth_term,
-                                         finite_depth_term_arrays, prepare_finite_depth)
+from wavebody.green.finite_depth import (MAX_TERMS, FiniteDepthTable, finite_depth_term, finite_depth_term_arrays,
+                                         finite_depth_term_rows, prepare_finite_depth, vertical_rows)
 from wavebody.green.infinite_depth import wave_term_arrays
 from wavebody.green.modified_bessel import k0, k0k1, k1
 from wavebody.waves.dispersion import wavenumber
@@ -476,3 +476,22 @@ def test_deep_water_limit():
     assert 5.0 < diffs[20.0] / diffs[40.0] < 12.0  # ~ h^-3
     assert 5.0 < diffs[40.0] / diffs[80.0] < 12.0
     assert diffs[1000.0] < 1e-8
+
+
+@pytest.mark.parametrize("kh", [0.3, 2.0, 12.0])
+def test_vertical_rows_give_the_same_values(kh):
+    """finite_depth_term_rows (the vertical sums given once per depth pair) against
+    finite_depth_term, at depth pairs each met at several horizontal distances (every patch of
+    the fits and the series beyond them)."""
+    h = 3.0
+    tab = table_for(kh, h)
+    rng = np.random.default_rng(5)
+    rows = np.empty((2, 3, 3, MAX_TERMS))
+    worst = 0.0
+    for z, t in zip(-h * rng.uniform(0.0, 1.0, 12), -h * rng.uniform(0.0, 1.0, 12)):
+        vertical_rows(z, t, h, tab.c1, tab.c2, tab.nrows, rows)
+        for R in h * np.exp(rng.uniform(math.log(1e-3), math.log(8.0), 25)):
+            got = finite_depth_term_rows(R, z, t, rows, *tab)
+            ref = finite_depth_term(R, z, t, *tab)
+            worst = max(worst, max(abs(a - b) / max(abs(b), 1.0) for a, b in zip(got, ref)))
+    assert worst < 1e-13
