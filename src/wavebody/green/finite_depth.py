@@ -705,8 +705,28 @@ def prepare_finite_depth(omega: float, water_depth: float, g: float = 9.81, *,
 # ----------------------------------------------------------------------------
 # kernel (numba)
 # ----------------------------------------------------------------------------
+def _make_row_sum(width):
+    """Row i of patch p of a fit summed against the Chebyshev values ``buf[ov + j]``, j < ``width``
+    (a compile-time width: a fully vectorised loop), for its three functions."""
+
+    @njit(inline="always", error_model="numpy", nogil=True, fastmath={"reassoc", "contract"})
+    def row_sum(c, p, i, buf, ov):
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        for j in range(width):
+            w = buf[ov + j]
+            a0 += c[p, 0, i, j] * w
+            a1 += c[p, 1, i, j] * w
+            a2 += c[p, 2, i, j] * w
+        return a0, a1, a2
+
+    return row_sum
+
+
 def _make_triple(width):
     """Tensor Chebyshev sum with a compile-time row width (fully vectorised inner loop)."""
+    row_sum = _make_row_sum(width)
 
     @njit(cache=True, error_model="numpy", nogil=True, fastmath={"reassoc", "contract"})
     def triple(c, p, nr, buf, os, ov, acc):
@@ -725,14 +745,7 @@ def _make_triple(width):
         r1 = 0.0
         r2 = 0.0
         for i in range(nr):
-            a0 = 0.0
-            a1 = 0.0
-            a2 = 0.0
-            for j in range(width):
-                w = buf[ov + j]
-                a0 += c[p, 0, i, j] * w
-                a1 += c[p, 1, i, j] * w
-                a2 += c[p, 2, i, j] * w
+            a0, a1, a2 = row_sum(c, p, i, buf, ov)
             w = buf[os + i]
             r0 += a0 * w
             r1 += a1 * w
@@ -747,6 +760,8 @@ WIDTH_1 = 32
 WIDTH_2 = 24
 _triple1 = _make_triple(WIDTH_1)
 _triple2 = _make_triple(WIDTH_2)
+_row_sum1 = _make_row_sum(WIDTH_1)
+_row_sum2 = _make_row_sum(WIDTH_2)
 
 
 @njit(inline="always", **_JIT)
@@ -788,6 +803,20 @@ def _radial_patch(rr, meta):
 
 
 @njit(inline="always", **_JIT)
+def _source_and_image(rr, zz, zt):
+    """1/r + 1/r1 (h = 1) and its R, z and zeta derivatives."""
+    dzm = zz - zt
+    dzp = zz + zt
+    q = rr * rr + dzm * dzm
+    q1 = rr * rr + dzp * dzp
+    ir = 1.0 / math.sqrt(q)
+    ir1 = 1.0 / math.sqrt(q1)
+    ir3 = ir / q
+    ir13 = ir1 / q1
+    return ir + ir1, -rr * (ir3 + ir13), -(dzm * ir3 + dzp * ir13), dzm * ir3 - dzp * ir13
+
+
+@njit(inline="always", **_JIT)
 def _near_values(rr, zz, zt, p, sr, g1, g1r, g1a, g2, g2r, g2u, pc, pz, pt, meta, dmeta, dlut, drings, dcoef):
     """H and its R, z, zeta derivatives (h = 1) for R < R_f from the fitted smooth parts of patch
     ``p`` (S_1, dS_1/ds, dS_1/da0 and S_2, dS_2/ds, dS_2/du at the point; ``sr`` = ds/dR)."""
@@ -816,18 +845,11 @@ def _near_values(rr, zz, zt, p, sr, g1, g1r, g1a, g2, g2r, g2u, pc, pz, pt, meta
                 complex(dz_common - dv, pt * bj0))
     # propagating mode exactly, evanescent modes from the fit
     bj0, bj1, by0, by1 = jy01(kappa * rr)
-    dzm = v
-    dzp = zz + zt
-    q = rr * rr + dzm * dzm
-    q1 = rr * rr + dzp * dzp
-    ir = 1.0 / math.sqrt(q)
-    ir1 = 1.0 / math.sqrt(q1)
-    ir3 = ir / q
-    ir13 = ir1 / q1
-    hr = -pc * by0 + g1 + g2 - (ir + ir1)
-    dr = pc * kappa * by1 + g1r + g2r + rr * (ir3 + ir13)
-    hz = -pz * by0 - g1a + dv + dzm * ir3 + dzp * ir13
-    ht = -pt * by0 - g1a - dv - dzm * ir3 + dzp * ir13
+    w, w_r, w_z, w_zeta = _source_and_image(rr, zz, zt)
+    hr = -pc * by0 + g1 + g2 - w
+    dr = pc * kappa * by1 + g1r + g2r - w_r
+    hz = -pz * by0 - g1a + dv - w_z
+    ht = -pt * by0 - g1a - dv - w_zeta
     return complex(hr, pc * bj0), complex(dr, -pc * kappa * bj1), complex(hz, pz * bj0), complex(ht, pt * bj0)
 
 
@@ -905,18 +927,11 @@ def finite_depth_term(R, z, zeta, K, k, h, meta, roots, bn, c1, c2, len1, len2, 
             hz -= b * xn * s_1 * c_2 * kk0
             ht -= b * xn * c_1 * s_2 * kk0
         # remove 1/r + 1/r1
-        dzm = zz - zt
-        dzp = zz + zt
-        q = rr * rr + dzm * dzm
-        q1 = rr * rr + dzp * dzp
-        ir = 1.0 / math.sqrt(q)
-        ir1 = 1.0 / math.sqrt(q1)
-        ir3 = ir / q
-        ir13 = ir1 / q1
-        hr -= ir + ir1
-        dr += rr * (ir3 + ir13)
-        hz += dzm * ir3 + dzp * ir13
-        ht += -dzm * ir3 + dzp * ir13
+        w, w_r, w_z, w_zeta = _source_and_image(rr, zz, zt)
+        hr -= w
+        dr -= w_r
+        hz -= w_z
+        ht -= w_zeta
         H = complex(hr, hi)
         HR = complex(dr, di)
         HZ = complex(hz, hzi)
@@ -934,7 +949,7 @@ def vertical_rows(z, zeta, h, c1, c2, nrows, rows):
     They depend on the depths alone: points at the same depths and other horizontal distances
     (the rotated images of a body with a rotational symmetry) then cost
     :func:`finite_depth_term_rows`, a sum over the radial index only (the tensor sums are most
-    of :func:`finite_depth_term`'s time). The same operations as :func:`_make_triple`'s inner sums.
+    of :func:`finite_depth_term`'s time). The same sums as :func:`_make_triple`'s rows.
     """
     buf = carray(_stack_buffer(96), (96,))
     zz = z / h
@@ -944,29 +959,23 @@ def vertical_rows(z, zeta, h, c1, c2, nrows, rows):
     _cheb_fill(buf, 2 * MAX_TERMS, 2.0 * (v * v) - 1.0, WIDTH_2)
     for p in range(3):
         for i in range(nrows[0, p]):
-            a0 = 0.0
-            a1 = 0.0
-            a2 = 0.0
-            for j in range(WIDTH_1):
-                w = buf[MAX_TERMS + j]
-                a0 += c1[p, 0, i, j] * w
-                a1 += c1[p, 1, i, j] * w
-                a2 += c1[p, 2, i, j] * w
-            rows[0, p, 0, i] = a0
-            rows[0, p, 1, i] = a1
-            rows[0, p, 2, i] = a2
+            rows[0, p, 0, i], rows[0, p, 1, i], rows[0, p, 2, i] = _row_sum1(c1, p, i, buf, MAX_TERMS)
         for i in range(nrows[1, p]):
-            a0 = 0.0
-            a1 = 0.0
-            a2 = 0.0
-            for j in range(WIDTH_2):
-                w = buf[2 * MAX_TERMS + j]
-                a0 += c2[p, 0, i, j] * w
-                a1 += c2[p, 1, i, j] * w
-                a2 += c2[p, 2, i, j] * w
-            rows[1, p, 0, i] = a0
-            rows[1, p, 1, i] = a1
-            rows[1, p, 2, i] = a2
+            rows[1, p, 0, i], rows[1, p, 1, i], rows[1, p, 2, i] = _row_sum2(c2, p, i, buf, 2 * MAX_TERMS)
+
+
+@njit(inline="always", **_JIT)
+def _radial_sum(rows, f, p, nr, buf):
+    """Fit f's three functions at the radial Chebyshev values ``buf[:nr]`` from their vertical sums."""
+    r0 = 0.0
+    r1 = 0.0
+    r2 = 0.0
+    for i in range(nr):
+        w = buf[i]
+        r0 += rows[f, p, 0, i] * w
+        r1 += rows[f, p, 1, i] * w
+        r2 += rows[f, p, 2, i] * w
+    return r0, r1, r2
 
 
 @njit(inline="always", **_JIT)
@@ -985,22 +994,8 @@ def finite_depth_term_rows(R, z, zeta, rows, K, k, h, meta, roots, bn, c1, c2, l
     p, s, sr = _radial_patch(rr, meta)
     buf = carray(_stack_buffer(32), (32,))  # MAX_TERMS
     _cheb_fill(buf, 0, s, c1.shape[2])
-    g1 = 0.0
-    g1r = 0.0
-    g1a = 0.0
-    for i in range(nrows[0, p]):
-        w = buf[i]
-        g1 += rows[0, p, 0, i] * w
-        g1r += rows[0, p, 1, i] * w
-        g1a += rows[0, p, 2, i] * w
-    g2 = 0.0
-    g2r = 0.0
-    g2u = 0.0
-    for i in range(nrows[1, p]):
-        w = buf[i]
-        g2 += rows[1, p, 0, i] * w
-        g2r += rows[1, p, 1, i] * w
-        g2u += rows[1, p, 2, i] * w
+    g1, g1r, g1a = _radial_sum(rows, 0, p, nrows[0, p], buf)
+    g2, g2r, g2u = _radial_sum(rows, 1, p, nrows[1, p], buf)
     H, HR, HZ, HT = _near_values(rr, zz, zt, p, sr, g1, g1r, g1a, g2, g2r, g2u, pc, pz, pt, meta, dmeta, dlut,
                                  drings, dcoef)
     ih2 = ih * ih
