@@ -406,10 +406,27 @@ def _pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, co
     """:func:`_pair_values`, stored: X in ``x_out``, S in ``s_out`` or added to this thread's S @ vn."""
     s_ij, x_ij, s_ji, x_ji = _pair_values(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
                                           qpoints, qweights, s_rankine, x_rankine, want_d, finite, tab, ftab)
+    _store_pair(ri, j, rj, i, s_ij, x_ij, s_ji, x_ji, s_out, x_out, acc, vn, store_s, tid)
+
+
+@njit(cache=True, inline="always")
+def _store_pair(ri, j, rj, i, s_ij, x_ij, s_ji, x_ji, s_out, x_out, acc, vn, store_s, tid):
+    """Entries (ri, j) and (rj, i): X in ``x_out``, S in ``s_out`` or added to this thread's S @ vn."""
     _store(s_out, acc, vn, store_s, tid, ri, j, s_ij)
     x_out[ri, j] = x_ij
     _store(s_out, acc, vn, store_s, tid, rj, i, s_ji)
     x_out[rj, i] = x_ji
+
+
+@njit(cache=True, inline="always")
+def _own_partner(ri, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
+                 x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn, store_s, tid):
+    """Entry (ri, i) of a rotation by pi (its own inverse), row i's image against panel i: by its
+    own rule, stored."""
+    ws, wx = _entry(ri, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d,
+                    finite, tab, ftab)
+    _store(s_out, acc, vn, store_s, tid, ri, i, (s_rankine[ri, i] + ws) * M_INV_4PI)
+    x_out[ri, i] = (x_rankine[ri, i] + wx) * M_INV_4PI
 
 
 @njit(cache=True, parallel=True)
@@ -438,11 +455,10 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                 ri = (p - 1) * n + i
                 rj = (q - 1) * n + j
                 if p == q and j <= i:
-                    if j == i:  # its own partner
-                        ws, wx = _entry(ri, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
-                                        qweights, want_d, finite, tab, ftab)
-                        _store(s_out, acc, vn, store_s, tid, ri, i, (s_rankine[ri, i] + ws) * M_INV_4PI)
-                        x_out[ri, i] = (x_rankine[ri, i] + wx) * M_INV_4PI
+                    if j == i:
+                        _own_partner(ri, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
+                                     qweights, s_rankine, x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn,
+                                     store_s, tid)
                     continue  # j < i: the task (j, i) has the pair
                 if not _is_centroid_pair(ri, j, i, k, fpoints, centers, radii):
                     _pair(ri, j, rj, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
@@ -463,10 +479,7 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
                 w_ij, y_ij, w_ji, y_ji = _centroid_pair_from(ri, j, rj, i, dx, dy, rh, val, d_r, d_z, d_zeta, fpoints,
                                                              fnormals, centers, normals, areas, want_d)
                 v_ij, x_ij, v_ji, x_ji = _with_rankine(ri, j, rj, i, w_ij, y_ij, w_ji, y_ji, s_rankine, x_rankine)
-                _store(s_out, acc, vn, store_s, tid, ri, j, v_ij)
-                x_out[ri, j] = x_ij
-                _store(s_out, acc, vn, store_s, tid, rj, i, v_ji)
-                x_out[rj, i] = x_ji
+                _store_pair(ri, j, rj, i, v_ij, x_ij, v_ji, x_ji, s_out, x_out, acc, vn, store_s, tid)
         return
     if rotation_order >= 2:
         # tasks (p, i), p = 1 ... n_rot // 2: row i of rotation p against every column j, paired with
@@ -481,10 +494,8 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
             ri = (p - 1) * n + i
             j_start = 0
             if p == q:
-                ws, wx = _entry(ri, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints,
-                                qweights, want_d, finite, tab, ftab)
-                _store(s_out, acc, vn, store_s, tid, ri, i, (s_rankine[ri, i] + ws) * M_INV_4PI)
-                x_out[ri, i] = (x_rankine[ri, i] + wx) * M_INV_4PI
+                _own_partner(ri, i, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                             s_rankine, x_rankine, want_d, finite, tab, ftab, s_out, x_out, acc, vn, store_s, tid)
                 j_start = i + 1
             for j in range(j_start, n):
                 _pair(ri, j, (q - 1) * n + j, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
