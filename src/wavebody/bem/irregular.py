@@ -45,6 +45,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
+from wavebody.mesh.lid import stands_on_bed
 from wavebody.mesh.mesh import Mesh
 
 __all__ = ["irregular_wavenumbers", "stands_on_bed", "MAX_LID_PANELS"]
@@ -54,12 +55,6 @@ __all__ = ["irregular_wavenumbers", "stands_on_bed", "MAX_LID_PANELS"]
 #: 4 x 1.5 x 1.5 m (1200 hull panels) 0.35 -> 0.49 % from the exact first value, the benchmark's
 #: barge (2052 hull panels, no symmetry) 605 -> 300 lid cells and 1.5 -> 1.1 s.
 MAX_LID_PANELS = 300
-
-
-def stands_on_bed(hull: Mesh, water_depth: float) -> bool:
-    """True when ``hull`` reaches the sea bed z = -h (finite depth): its interior region is then
-    closed by the bed, whose image enters the interior problem."""
-    return bool(np.isfinite(water_depth) and hull.vertices[:, 2].min() <= -water_depth * (1.0 - 1e-6))
 
 
 def _waterplane_area(hull: Mesh) -> float:

@@ -659,7 +659,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     # the lid is only needed from just below the lowest possible irregular frequency up
     finite_w = omegas[np.isfinite(omegas) & (omegas > 0)]
     k_top = float(np.max(finite_w) ** 2 / g) if finite_w.size else 0.0
-    k_lid = LID_SAFETY * lowest_irregular_wavenumber(work) if waterline_loops(work) else np.inf
+    k_lid = LID_SAFETY * lowest_irregular_wavenumber(work, water_depth) if waterline_loops(work) else np.inf
     use_lid = (lid is not None or (irregular_frequency_removal and formulation == "direct")) and k_top >= k_lid
     if use_lid:
         sym, work, lid = _symmetric_lid(mesh, work, lid, sym)

@@ -26,6 +26,8 @@ from wavebody.mesh.mesh import Mesh
 #: units of the waterline panel size.
 RING_GROWTH = 1.25
 RING_CAP = 4.0
+#: First zero of J_0.
+J01 = 2.404825557695773
 
 def waterline_loops(mesh: Mesh, *, decimals: int = 9) -> list[np.ndarray]:
     """The closed waterlines of a wetted hull, each as an (n, 2) array of x, y vertices (m)."""
@@ -340,26 +342,82 @@ def rotational_lid_mesh(hull: Mesh, n: int, *, panel_size: float | None = None,
     return Mesh.from_panels(np.concatenate(blocks), name=f"{hull.name}_lid")
 
 
-def lowest_irregular_wavenumber(hull: Mesh) -> float:
+def stands_on_bed(hull: Mesh, water_depth: float) -> bool:
+    """True when ``hull`` reaches the sea bed z = -h (finite depth): its interior region is then
+    closed by the bed, whose image enters the interior problem."""
+    return bool(np.isfinite(water_depth) and hull.vertices[:, 2].min() <= -water_depth * (1.0 - 1e-6))
+
+
+def _shadow_wavenumber(pts: np.ndarray) -> float:
+    """A lower bound of sqrt(lambda_1) (1/m), lambda_1 the first Dirichlet eigenvalue of -Laplacian
+    on the convex hull P of the points ``pts`` (m, 2): the largest of three bounds, each rigorous
+    for convex P (lambda_1 falls as the domain grows):
+
+    - Faber-Krahn: lambda_1 >= (j_01 / r)^2, r = sqrt(area(P) / pi) (the disk of equal area);
+    - Hersch (1960): lambda_1 >= pi^2 / (4 rho^2), rho the inradius of P;
+    - any rectangle a x b containing P: lambda_1 >= pi^2 (1 / a^2 + 1 / b^2), over the
+      orientations of P's edges and every half degree (the elongated hulls: a barge 4 x 1.5 m gives
+      2.24 1/m, Faber-Krahn 1.74).
+    """
+    from scipy.optimize import linprog
+    from scipy.spatial import ConvexHull
+
+    hull = ConvexHull(pts)
+    corners = pts[hull.vertices]
+    best = J01 / np.sqrt(hull.volume / np.pi)
+    # inradius: the largest r with n_i . c + d_i + r <= 0 for every edge (unit outward n_i)
+    eq = hull.equations
+    lp = linprog([0.0, 0.0, -1.0], A_ub=np.column_stack([eq[:, :2], np.ones(len(eq))]), b_ub=-eq[:, 2],
+                 bounds=[(None, None), (None, None), (0.0, None)], method="highs")
+    if lp.status == 0 and lp.x[2] > 0:
+        best = max(best, np.pi / (2.0 * lp.x[2]))
+    edges = np.roll(corners, -1, axis=0) - corners
+    angles = np.concatenate([np.arctan2(edges[:, 1], edges[:, 0]), np.linspace(0.0, np.pi / 2, 180, endpoint=False)])
+    u = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    along = corners @ u.T  # (corners, angles)
+    across = corners @ np.stack([-u[:, 1], u[:, 0]], axis=1).T
+    a = along.max(axis=0) - along.min(axis=0)
+    b = across.max(axis=0) - across.min(axis=0)
+    best = max(best, float(np.max(np.pi * np.sqrt(1.0 / a ** 2 + 1.0 / b ** 2))))
+    return float(best)
+
+
+def lowest_irregular_wavenumber(hull: Mesh, water_depth: float = np.inf) -> float:
     """A lower bound K_min (1/m) of the irregular wavenumbers K = omega^2/g of a surface-piercing hull.
 
     The irregular frequencies are the eigenvalues K of the interior problem: phi = 0 on the hull,
-    dphi/dz = K phi on the interior waterplane. By the Rayleigh quotient
-    K = min int |grad phi|^2 / int_WP phi^2, they can only fall when the interior region grows;
-    the region lies inside the infinitely deep vertical prism over the body's horizontal shadow
-    P, whose eigenvalues are K = sqrt(lambda_1(P)) (-Laplacian, Dirichlet on the boundary of P),
-    and by the Faber-Krahn inequality lambda_1(P) >= (j_01 / r)^2 with r = sqrt(area(P) / pi).
-    The convex hull of the projected vertices (area >= area(P)) is used, so
+    dphi/dz = K phi on the interior waterplane (and dphi/dz = 0 on the sea bed where the hull
+    stands on it). By the Rayleigh quotient K = min int |grad phi|^2 / int_WP phi^2 (phi = 0 on
+    the hull), they can only fall when the interior region grows (phi extended by zero). The
+    region lies inside the prism P x (-T, 0), P the convex hull of the body's horizontal shadow and
+    T its draft (its deepest vertex), whose eigenvalues separate:
+    phi = u(x, y) sinh(s (z + T)), u a Dirichlet eigenfunction of P, s = sqrt(lambda(P)),
+    K = s coth(s T), increasing in s; standing on the bed of depth h (the bed closes the region
+    with dphi/dz = 0), phi = u cosh(s (z + h)) and K = s tanh(s h). So
 
-        K_min = j_01 / sqrt(A_hull / pi),  j_01 = 2.404826...
+        K_min = s coth(s T)  (or s tanh(s h)),  s a lower bound of sqrt(lambda_1(P))
 
-    The hemisphere's first irregular wavenumber is K a ~ 2.6 (bound 2.40); a truncated cylinder
-    of draft T has j_01 coth(j_01 T / a) / a (bound j_01 / a). Returns inf without a waterline.
+    (:func:`_shadow_wavenumber`: Faber-Krahn, Hersch's inradius bound or an enclosing rectangle).
+    Equal to the exact first value for a truncated vertical cylinder (j_01 coth(j_01 T / a) / a)
+    and a rectangular box; the hemisphere (first value K a ~ 2.6) gives 2.44.
+
+    Parameters
+    ----------
+    hull : Mesh
+        Wetted surface cut at z = 0.
+    water_depth : float
+        Depth h (m), ``inf`` for deep water; only matters for a hull standing on the bed.
+
+    Returns
+    -------
+    float
+        K_min (1/m); inf without a waterline.
     """
-    from scipy.spatial import ConvexHull
-
     if not waterline_loops(hull):
         return float("inf")
     pts = np.unique(np.round(hull.vertices[:, :2], 12), axis=0)
-    area = float(ConvexHull(pts).volume)
-    return 2.404825557695773 / np.sqrt(area / np.pi)
+    s = _shadow_wavenumber(pts)
+    if stands_on_bed(hull, water_depth):
+        return float(s * np.tanh(s * float(water_depth)))
+    draft = -float(hull.vertices[:, 2].min())
+    return float(s / np.tanh(s * draft)) if draft > 0 else float("inf")
