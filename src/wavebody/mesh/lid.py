@@ -29,6 +29,7 @@ RING_CAP = 4.0
 #: First zero of J_0.
 J01 = 2.404825557695773
 
+
 def waterline_loops(mesh: Mesh, *, decimals: int = 9) -> list[np.ndarray]:
     """The closed waterlines of a wetted hull, each as an (n, 2) array of x, y vertices (m)."""
     seg = waterline_segments(mesh)
