@@ -617,7 +617,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     from wavebody.bem.irregular import irregular_wavenumbers
     from wavebody.green.finite_depth import prepare_finite_depth
     from wavebody.green.infinite_depth import load_deep_water_table
-    from wavebody.mesh.lid import lowest_irregular_wavenumber, waterline_loops
+    from wavebody.mesh.lid import lowest_irregular_wavenumber
 
     if formulation not in FORMULATIONS:
         raise SolverError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
@@ -659,7 +659,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
     # the lid is only needed from just below the lowest possible irregular frequency up
     finite_w = omegas[np.isfinite(omegas) & (omegas > 0)]
     k_top = float(np.max(finite_w) ** 2 / g) if finite_w.size else 0.0
-    k_lid = LID_SAFETY * lowest_irregular_wavenumber(work, water_depth) if waterline_loops(work) else np.inf
+    k_lid = LID_SAFETY * lowest_irregular_wavenumber(work, water_depth)  # inf without a waterline
     use_lid = (lid is not None or (irregular_frequency_removal and formulation == "direct")) and k_top >= k_lid
     if use_lid:
         sym, work, lid = _symmetric_lid(mesh, work, lid, sym)

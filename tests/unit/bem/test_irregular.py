@@ -156,4 +156,4 @@ def _triangular_prism(tri: np.ndarray, draft: float, n: int):
             for k in range(n):
                 c = [center + r * (p + s * (q - p) - center) for r in ts[i:i + 2] for s in ts[k:k + 2]]
                 panels.append([[*c[0], -draft], [*c[2], -draft], [*c[3], -draft], [*c[1], -draft]])
-    return Mesh.from_panels(np.array(panels, dtype=float)[:, ::-1], name="triangular_prism")  # normals out
+    return Mesh.from_panels(np.array(panels, dtype=float), name="triangular_prism").flipped()  # normals out
