@@ -20,6 +20,7 @@ __version__ = "0.1.0"
 _EXPORTS = {
     "FloatingBody": ("wavebody.floating_body", "FloatingBody"),
     "Connection": ("wavebody.bodies", "Connection"),
+    "Field": ("wavebody.field", "Field"),
     "TabulatedMode": ("wavebody.modes", "TabulatedMode"),
     "FunctionMode": ("wavebody.modes", "FunctionMode"),
     "solve": ("wavebody.api", "solve"),

@@ -22,6 +22,7 @@ import numpy as np
 from wavebody import validation
 from wavebody.bodies import Connection
 from wavebody.errors import InputError
+from wavebody.field import Field, check_field_points, field_entries
 from wavebody.floating_body import FloatingBody
 from wavebody.front_steps import hydrodynamics, report_doubts
 from wavebody.options import SolverOptions
@@ -37,7 +38,8 @@ log = logging.getLogger(__name__)
 def solve(body: FloatingBody | Sequence[FloatingBody], *, omega: Any, wave_direction: Any = (0.0,),
           water_depth: float = np.inf, rho: float = 1025.0, g: float = 9.81, options: SolverOptions | None = None,
           length_scale: float = 1.0, progress: bool = False, connections: Sequence[Connection] = (),
-          external_mass: Any = None, external_damping: Any = None, external_stiffness: Any = None) -> xr.Dataset:
+          external_mass: Any = None, external_damping: Any = None, external_stiffness: Any = None,
+          field: Field | None = None) -> xr.Dataset:
     """Solve the radiation and diffraction problems of ``body`` and return the results dataset.
 
     Parameters
@@ -69,6 +71,9 @@ def solve(body: FloatingBody | Sequence[FloatingBody], *, omega: Any, wave_direc
     external_mass, external_damping, external_stiffness : (n_dof, n_dof) float, optional
         Extra matrices over all the DOFs (in the order of the dataset's labels), added to each
         body's own.
+    field : Field, optional
+        The wave field to compute (:class:`wavebody.Field`): elevation, pressure and velocity at
+        points of the fluid, the run-up, the hull's panel pressures (docs/field.md).
 
     Returns
     -------
@@ -86,8 +91,10 @@ def solve(body: FloatingBody | Sequence[FloatingBody], *, omega: Any, wave_direc
     options = SolverOptions() if options is None else options
     if not isinstance(options, SolverOptions):
         raise InputError(f"options = {type(options).__name__}: must be a wavebody.SolverOptions or None")
+    if field is not None and not isinstance(field, Field):
+        raise InputError(f"field = {type(field).__name__}: must be a wavebody.Field or None")
     system = dict(connections=tuple(connections), external_mass=external_mass, external_damping=external_damping,
-                  external_stiffness=external_stiffness)
+                  external_stiffness=external_stiffness, field=field)
     if len(bodies) > 1 or bodies[0].modes or connections or any(
             m is not None for m in (external_mass, external_damping, external_stiffness)):
         from wavebody.api_bodies import solve_system
@@ -103,7 +110,10 @@ def solve(body: FloatingBody | Sequence[FloatingBody], *, omega: Any, wave_direc
     report_doubts(body.mesh.name, validation.mesh_for_solve(body.mesh, mesh_check=body.mesh_check,
                                                                water_depth=args.water_depth))
     statics, note = _statics(body, args.rho, args.g)  # before the solve: a body out of equilibrium stops here
-    raw = hydrodynamics(body.mesh, body.lid, args, options, progress)
+    if field is not None:
+        check_field_points(field, body.mesh)
+    raw = hydrodynamics(body.mesh, body.lid, args, options, progress,
+                        field=field.request() if field is not None else None)
     rao = None
     if statics is not None and note is None:
         from wavebody.motion import rao_from_results
@@ -112,7 +122,12 @@ def solve(body: FloatingBody | Sequence[FloatingBody], *, omega: Any, wave_direc
                                external_damping=body.external_damping, external_stiffness=body.external_stiffness)
     from wavebody.dataset.builder import build_dataset
 
-    ds = build_dataset(raw, length_scale=length_scale, statics=statics, rao=rao)
+    entries, field_attrs = {}, {}
+    if field is not None:
+        entries, field_attrs = field_entries(raw, rao, field, rotation_center=body.rotation_center,
+                                             body_names=[body.name])
+    ds = build_dataset(raw, length_scale=length_scale, statics=statics, rao=rao, fields=entries)
+    ds.attrs.update(field_attrs)
     ds.attrs["body_name"] = body.name
     if note is not None:
         ds.attrs["rao_note"] = note

@@ -31,6 +31,7 @@ import numpy as np
 from wavebody import validation
 from wavebody.bodies import BodyStatics, Connection, SystemStatics, connection_matrices, system_statics
 from wavebody.errors import InputError, WavebodyWarning
+from wavebody.field import Field, check_field_points, field_entries
 from wavebody.floating_body import FloatingBody
 from wavebody.front_steps import hydrodynamics, report_doubts, sweep_kwargs
 from wavebody.modes import BodyModes, ModeSet, dof_label
@@ -226,9 +227,11 @@ class PreparedSystem:
     externals: list
     length_scale: float
 
-    def solve_kwargs(self, options: SolverOptions) -> dict:
-        """The keyword arguments of :func:`wavebody.sweep.driver.solve` for the sweep."""
-        return sweep_kwargs(self.arguments, self.lid, options, self.modes)
+    def solve_kwargs(self, options: SolverOptions, field: Field | None = None) -> dict:
+        """The keyword arguments of :func:`wavebody.sweep.driver.solve` for the sweep (with the
+        wave field ``field`` asked for)."""
+        return sweep_kwargs(self.arguments, self.lid, options, self.modes,
+                            field.request() if field is not None else None)
 
     def fingerprint(self) -> dict:
         """What the results depend on besides the joined hull, in JSON-able form (a run's store)."""
@@ -267,8 +270,9 @@ def prepare_system(bodies: Sequence[FloatingBody], *, omega: Any, wave_direction
                           rao_note=note, externals=externals, length_scale=length_scale)
 
 
-def system_dataset(prepared: PreparedSystem, raw) -> xr.Dataset:
-    """The results dataset of a several-body solve from its hydrodynamics ``raw``."""
+def system_dataset(prepared: PreparedSystem, raw, field: Field | None = None) -> xr.Dataset:
+    """The results dataset of a several-body solve from its hydrodynamics ``raw`` (and the wave
+    field ``field`` asked for)."""
     system, note, externals = prepared.statics, prepared.rao_note, prepared.externals
     rao = None
     if note is None:
@@ -278,7 +282,12 @@ def system_dataset(prepared: PreparedSystem, raw) -> xr.Dataset:
                          external_stiffness=externals[2])
     from wavebody.dataset.builder import build_dataset
 
-    ds = build_dataset(raw, length_scale=prepared.length_scale, statics=system, rao=rao)
+    entries, field_attrs = {}, {}
+    if field is not None:
+        entries, field_attrs = field_entries(raw, rao, field, modes=prepared.modes,
+                                             body_names=[b.name for b in prepared.bodies])
+    ds = build_dataset(raw, length_scale=prepared.length_scale, statics=system, rao=rao, fields=entries)
+    ds.attrs.update(field_attrs)
     ds.attrs["body_name"] = ", ".join(b.name for b in prepared.bodies)
     if note is not None:
         ds.attrs["rao_note"] = note
@@ -293,11 +302,14 @@ def system_dataset(prepared: PreparedSystem, raw) -> xr.Dataset:
 def solve_system(bodies: Sequence[FloatingBody], *, omega: Any, wave_direction: Any, water_depth: float, rho: float,
                  g: float, options: SolverOptions, length_scale: float, progress: bool,
                  connections: Sequence[Connection] = (), external_mass: Any = None, external_damping: Any = None,
-                 external_stiffness: Any = None) -> xr.Dataset:
+                 external_stiffness: Any = None, field: Field | None = None) -> xr.Dataset:
     """The dataset of :func:`wavebody.solve` for ``bodies`` solved together (the parameters are
     :func:`wavebody.solve`'s)."""
     prepared = prepare_system(bodies, omega=omega, wave_direction=wave_direction, water_depth=water_depth, rho=rho,
                               g=g, length_scale=length_scale, connections=connections, external_mass=external_mass,
                               external_damping=external_damping, external_stiffness=external_stiffness)
-    raw = hydrodynamics(prepared.hull, prepared.lid, prepared.arguments, options, progress, modes=prepared.modes)
-    return system_dataset(prepared, raw)
+    if field is not None:
+        check_field_points(field, prepared.hull, [b.name for b in bodies])
+    raw = hydrodynamics(prepared.hull, prepared.lid, prepared.arguments, options, progress, modes=prepared.modes,
+                        field=field.request() if field is not None else None)
+    return system_dataset(prepared, raw, field)

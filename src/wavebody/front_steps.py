@@ -12,6 +12,7 @@ from wavebody.errors import InputError, WavebodyWarning
 from wavebody.mesh.mesh import Mesh
 from wavebody.modes import ModeSet
 from wavebody.options import SolverOptions
+from wavebody.post.field import FieldRequest
 
 __all__ = ["report_doubts", "hydrodynamics", "sweep_kwargs"]
 
@@ -31,23 +32,26 @@ def report_doubts(name: str, findings: list) -> None:
 
 
 def sweep_kwargs(args: validation.SolveArguments, lid: Mesh | None, options: SolverOptions,
-                 modes: ModeSet | None = None) -> dict:
+                 modes: ModeSet | None = None, field: FieldRequest | None = None) -> dict:
     """The keyword arguments of :func:`wavebody.sweep.driver.solve` for the checked arguments,
-    the lid, the solver options and (several bodies, generalized modes) the modes."""
+    the lid, the solver options, (several bodies, generalized modes) the modes and the wave
+    field asked for."""
     kwargs = dict(omega=args.omega, wave_direction=args.wave_direction, rho=args.rho, g=args.g,
                   water_depth=args.water_depth, rotation_center=args.rotation_center, dofs=args.dofs,
                   lid=lid, **options.solver_kwargs())
     if modes is not None:
         kwargs["modes"] = modes
+    if field is not None and field.wanted:
+        kwargs["field"] = field
     return kwargs
 
 
 def hydrodynamics(mesh: Mesh, lid: Mesh | None, args: validation.SolveArguments, options: SolverOptions,
-                  progress: bool, modes: ModeSet | None = None):
+                  progress: bool, modes: ModeSet | None = None, field: FieldRequest | None = None):
     """The solver's raw results for the hull ``mesh`` (and its ``lid``): in this process, or
     through the sweep runner on local processes or a dask cluster (``modes``: the DOFs of several
-    bodies or generalized modes)."""
-    kwargs = sweep_kwargs(args, lid, options, modes)
+    bodies or generalized modes; ``field``: the wave field's potentials)."""
+    kwargs = sweep_kwargs(args, lid, options, modes, field)
     if options.scheduler is None and (options.processes is None or options.processes == 1):
         from wavebody.sweep.driver import solve as solve_bem
 

@@ -8,7 +8,10 @@ import numpy as np
 
 from wavebody.dofs import DOF_NAMES
 
-__all__ = ["DOF_NAMES", "RawResults"]
+__all__ = ["DOF_NAMES", "RawResults", "FIELD_COLUMNS"]
+
+#: The column order of the field, waterline and panel potentials of :class:`RawResults`.
+FIELD_COLUMNS = ("incident per heading", "diffraction per heading", "radiation per DOF")
 
 
 @dataclass(frozen=True)
@@ -60,6 +63,24 @@ class RawResults:
         Estimated irregular wavenumbers K = omega^2/g (1/m) in the range of the sweep.
     lid_used : (n_omega,) bool
         Whether the frequency was solved with the lid (extended integral equation).
+    field_points : (m, 3) float or None
+        Points of the fluid where the potentials were asked for (m); with ``field_inside``
+        (m,) bool, those inside a body (NaN values).
+    field_potential : (n_omega, 2 n_dir + n_dof, m) complex or None
+        Potentials at the field points (m^2/s), in the column order of :data:`FIELD_COLUMNS`: the
+        incident wave per heading, the diffraction potential per heading (per metre of wave
+        amplitude), the radiation potential per DOF (per unit velocity); NaN at omega = 0, inf.
+    field_gradient : (n_omega, 2 n_dir + n_dof, m, 3) complex or None
+        Their gradients (m/s per unit), when asked for.
+    waterline_points : (w, 3) float or None
+        The midpoints of the hull's panel edges on z = 0 (m).
+    waterline_potential : (n_omega, 2 n_dir + n_dof, w) complex or None
+        The potentials there (columns as ``field_potential``): the waterline panel's value carried
+        to z = 0 by the free-surface condition.
+    panel_corners : (n, 4, 3) float or None
+        The solved hull's panels (a triangle repeats its last corner), when the hull's
+        potentials were asked for; ``panel_potential`` (n_omega, 2 n_dir + n_dof, n) complex
+        their potentials (columns as ``field_potential``).
     """
 
     omega: np.ndarray
@@ -85,6 +106,14 @@ class RawResults:
     newman_damping: np.ndarray | None = None
     irregular_wavenumbers: np.ndarray = field(default_factory=lambda: np.zeros(0))
     lid_used: np.ndarray | None = None
+    field_points: np.ndarray | None = None
+    field_inside: np.ndarray | None = None
+    field_potential: np.ndarray | None = None
+    field_gradient: np.ndarray | None = None
+    waterline_points: np.ndarray | None = None
+    waterline_potential: np.ndarray | None = None
+    panel_corners: np.ndarray | None = None
+    panel_potential: np.ndarray | None = None
 
     @property
     def excitation_force(self) -> np.ndarray:

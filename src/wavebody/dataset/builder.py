@@ -230,7 +230,8 @@ def _add_statics(statics, dofs, coords: dict[str, Any], data_vars: dict[str, Any
                                     _attrs("center_of_mass"))
 
 
-def build_dataset(raw: RawResults, *, length_scale: float = 1.0, statics=None, rao=None) -> xr.Dataset:
+def build_dataset(raw: RawResults, *, length_scale: float = 1.0, statics=None, rao=None,
+                  fields: dict | None = None) -> xr.Dataset:
     """Assemble the results dataset (docs/dataset.md) from the solver's raw arrays.
 
     Parameters
@@ -248,6 +249,9 @@ def build_dataset(raw: RawResults, *, length_scale: float = 1.0, statics=None, r
         and the scalar ``rotation_center`` is left out.
     rao : (n_omega, n_dir, n_dof) complex, optional
         Adds ``rao`` (omega, wave_direction, radiating_dof).
+    fields : dict, optional
+        The wave field's entries ``{name: (dims, values)}`` (:func:`wavebody.post.field_totals.field_totals`),
+        added as the schema lists them (coordinates or variables).
 
     Returns
     -------
@@ -294,6 +298,9 @@ def build_dataset(raw: RawResults, *, length_scale: float = 1.0, statics=None, r
         data_vars["rao"] = (("omega", "wave_direction", "radiating_dof"), np.asarray(rao, dtype=np.complex128),
                             _attrs("rao"))
     _add_diagnostics(raw, coords, data_vars)
+    for name, (dims, values) in (fields or {}).items():
+        target = coords if schema_entry(name).kind == "coordinate" else data_vars
+        target[name] = (dims, values, _attrs(name))
     attrs: dict[str, Any] = {
         "nb_panels": int(raw.nb_panels),
         "length_scale": float(length_scale),

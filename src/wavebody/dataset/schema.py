@@ -63,6 +63,8 @@ _LOAD = ("omega", "wave_direction", "influenced_dof")
 _MOTION = ("omega", "wave_direction", "radiating_dof")
 _STATIC = ("influenced_dof", "radiating_dof")
 _XYZ = ("space_coordinate",)
+_FP = ("field_point",)
+_FIELD = ("omega", "wave_direction", "field_point")
 
 SCHEMA: tuple[SchemaEntry, ...] = (
     # ---------------------------------------------------------------- coordinates
@@ -149,6 +151,44 @@ SCHEMA: tuple[SchemaEntry, ...] = (
                 required=False),
     SchemaEntry("validity_flag", _O, "", "True where a check fails or an irregular frequency is near",
                 "variable", "bool", required=False),
+    # ---------------------------------------------------------------- the wave field ([field])
+    SchemaEntry("field_x", _FP, "m", "x of the field point", "coordinate", "float", required=False),
+    SchemaEntry("field_y", _FP, "m", "y of the field point", "coordinate", "float", required=False),
+    SchemaEntry("field_z", _FP, "m", "z of the field point", "coordinate", "float", required=False),
+    SchemaEntry("field_point_inside", _FP, "", "True where the point is inside a body (its values are NaN)",
+                "variable", "bool", required=False),
+    SchemaEntry("free_surface_elevation", _FIELD, "m/m",
+                "Free-surface elevation (incident, diffracted and radiated by the motions; the body fixed "
+                "without RAOs) per metre of wave amplitude; NaN off z = 0", "variable", "complex", required=False),
+    SchemaEntry("incident_elevation", _FIELD, "m/m", "Elevation of the incident wave per metre of amplitude",
+                "variable", "complex", required=False),
+    SchemaEntry("field_pressure", _FIELD, "Pa/m",
+                "Linear dynamic pressure i omega rho phi of the total wave per metre of wave amplitude",
+                "variable", "complex", required=False),
+    SchemaEntry("field_velocity", _FIELD + _XYZ, "m/s/m", "Fluid velocity of the total wave per metre of wave "
+                "amplitude", "variable", "complex", required=False),
+    SchemaEntry("waterline_x", ("waterline_point",), "m", "x of the waterline point", "coordinate", "float",
+                required=False),
+    SchemaEntry("waterline_y", ("waterline_point",), "m", "y of the waterline point", "coordinate", "float",
+                required=False),
+    SchemaEntry("waterline_body", ("waterline_point",), "", "Body whose waterline the point is on", "coordinate",
+                "str", required=False),
+    SchemaEntry("runup", ("omega", "wave_direction", "waterline_point"), "m/m",
+                "Free-surface elevation at the waterline relative to the hull's vertical motion there, per "
+                "metre of wave amplitude", "variable", "complex", required=False),
+    SchemaEntry("panel_center", ("panel",) + _XYZ, "m", "Centre of the hull panel (as solved)", "coordinate",
+                "float", required=False),
+    SchemaEntry("panel_corners", ("panel", "corner") + _XYZ, "m",
+                "Corners of the hull panel (a triangle repeats its last)", "variable", "float", required=False),
+    SchemaEntry("panel_pressure", ("omega", "wave_direction", "panel"), "Pa/m",
+                "Pressure on the hull panel (incident, diffraction and radiation by the motions; the body fixed "
+                "without RAOs) per metre of wave amplitude", "variable", "complex", required=False),
+    SchemaEntry("panel_pressure_diffraction", ("omega", "wave_direction", "panel"), "Pa/m",
+                "Pressure of the incident and diffracted waves on the fixed hull per metre of wave amplitude",
+                "variable", "complex", required=False),
+    SchemaEntry("panel_pressure_radiation", ("omega", "radiating_dof", "panel"), "Pa s/m or Pa s/rad",
+                "Radiation pressure on the hull panel per unit velocity of the DOF", "variable", "complex",
+                required=False),
 )
 
 

@@ -45,12 +45,12 @@ __all__ = ["PER_FREQUENCY", "SHARED", "frequency_part", "frequency_parts", "conc
 PER_FREQUENCY: tuple[str, ...] = (
     "omega", "added_mass", "radiation_damping", "froude_krylov_force", "diffraction_force",
     "haskind_excitation_force", "kochin_radiation", "kochin_diffraction", "far_field_damping",
-    "newman_damping", "lid_used",
+    "newman_damping", "lid_used", "field_potential", "field_gradient", "waterline_potential", "panel_potential",
 )
 #: Frequency-independent fields that all parts of a sweep must share.
 SHARED: tuple[str, ...] = (
     "wave_direction", "dofs", "rho", "g", "water_depth", "rotation_center", "nb_panels", "body_size",
-    "panel_size", "kochin_theta",
+    "panel_size", "kochin_theta", "field_points", "field_inside", "waterline_points", "panel_corners",
 )
 # settings entries that are lists over the frequencies of the call
 _PER_FREQUENCY_SETTINGS = ("lid_used",)

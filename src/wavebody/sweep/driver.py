@@ -29,6 +29,7 @@ Zero and infinite frequency are the limits phi_z = 0 and phi = 0 on z = 0 (added
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 from collections.abc import Iterator, Sequence
 
@@ -45,7 +46,9 @@ from wavebody.checks.preflight import preflight
 from wavebody.dofs import DOF_NAMES
 from wavebody.mesh.mesh import Mesh
 from wavebody.modes import ModeSet
+from wavebody.errors import InputError
 from wavebody.post.far_field import FarField, far_field
+from wavebody.post.field import FieldRequest, frequency_fields, waterline_edges
 from wavebody.post.loads import FrequencyLoads, frequency_loads, limit_added_mass
 from wavebody.sweep.combine import concatenate
 
@@ -60,7 +63,8 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
           lid: Mesh | None = None, progress: bool = False, diagnostics: bool = True,
           check: bool = True, kochin_theta: Sequence[float] | None = None,
           symmetry: str | Sequence[str] | Planes | Rotation | None = "auto",
-          linear_solver: str = "auto", modes: ModeSet | None = None) -> RawResults:
+          linear_solver: str = "auto", modes: ModeSet | None = None,
+          field: FieldRequest | None = None) -> RawResults:
     """Added mass, damping and excitation of a rigid body for a sweep of frequencies.
 
     Parameters
@@ -131,6 +135,9 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         The DOFs as displacement fields (:mod:`wavebody.modes`): several bodies (``mesh`` then
         holds all their hulls) or generalized modes. ``dofs`` and ``rotation_center`` are then
         not used; the results' DOFs are its labels.
+    field : FieldRequest, optional
+        Potentials to compute besides the loads (:mod:`wavebody.post.field`): at points of the
+        fluid (and their gradients), along the waterline, on the hull's panels.
 
     Returns
     -------
@@ -141,7 +148,7 @@ def solve(mesh: Mesh, *, omega: Sequence[float], wave_direction: Sequence[float]
         rotation_center=rotation_center, dofs=dofs, formulation=formulation,
         irregular_frequency_removal=irregular_frequency_removal, lid=lid, progress=progress,
         diagnostics=diagnostics, check=check, kochin_theta=kochin_theta, symmetry=symmetry,
-        linear_solver=linear_solver, modes=modes))
+        linear_solver=linear_solver, modes=modes, field=field))
     return concatenate([parts[i] for i in sorted(parts)])
 
 
@@ -150,8 +157,8 @@ def solve_frequencies(mesh: Mesh, *, omega: Sequence[float], wave_direction: Seq
                       rotation_center=(0.0, 0.0, 0.0), dofs: Sequence[str] = DOF_NAMES, formulation: str = "direct",
                       irregular_frequency_removal: bool = True, lid: Mesh | None = None, progress: bool = False,
                       diagnostics: bool = True, check: bool = True, kochin_theta: Sequence[float] | None = None,
-                      symmetry="auto", linear_solver: str = "auto",
-                      modes: ModeSet | None = None) -> Iterator[tuple[int, RawResults]]:
+                      symmetry="auto", linear_solver: str = "auto", modes: ModeSet | None = None,
+                      field: FieldRequest | None = None) -> Iterator[tuple[int, RawResults]]:
     """:func:`solve`, one frequency at a time: yields ``(i, results of omega[i] alone)`` as each
     frequency is solved (in the order of ``omega``, or with a sweep cut in two by the deep-water
     Green function, each part in turn). The parameters are those of :func:`solve`; the arguments
@@ -161,7 +168,7 @@ def solve_frequencies(mesh: Mesh, *, omega: Sequence[float], wave_direction: Seq
         rotation_center=rotation_center, dofs=dofs, formulation=formulation,
         irregular_frequency_removal=irregular_frequency_removal, lid=lid, progress=progress,
         diagnostics=diagnostics, check=check, kochin_theta=kochin_theta, symmetry=symmetry,
-        linear_solver=linear_solver, modes=modes)
+        linear_solver=linear_solver, modes=modes, field=field)
     return ((i, record) for i, record, _ in solved)
 
 
@@ -170,8 +177,8 @@ def frequency_results(mesh: Mesh, *, omega: Sequence[float], wave_direction: Seq
                       rotation_center=(0.0, 0.0, 0.0), dofs: Sequence[str] = DOF_NAMES, formulation: str = "direct",
                       irregular_frequency_removal: bool = True, lid: Mesh | None = None, progress: bool = False,
                       diagnostics: bool = True, check: bool = True, kochin_theta: Sequence[float] | None = None,
-                      symmetry="auto", linear_solver: str = "auto",
-                      modes: ModeSet | None = None) -> Iterator[tuple[int, RawResults, FrequencyResult]]:
+                      symmetry="auto", linear_solver: str = "auto", modes: ModeSet | None = None,
+                      field: FieldRequest | None = None) -> Iterator[tuple[int, RawResults, FrequencyResult]]:
     """:func:`solve_frequencies` with each frequency's :class:`~wavebody.bem.frequency.FrequencyResult`:
     yields ``(i, results of omega[i] alone, its FrequencyResult)``. The potentials are on the
     panels of ``result.prepared.problem.hull``, the hull as solved (rebuilt in the block order of
@@ -193,7 +200,7 @@ def frequency_results(mesh: Mesh, *, omega: Sequence[float], wave_direction: Seq
                                 water_depth=water_depth, rotation_center=rotation_center, dofs=dofs,
                                 formulation=formulation, linear_solver=linear_solver, modes=modes)
     options = dict(irregular_frequency_removal=irregular_frequency_removal, lid=lid, progress=progress,
-                   diagnostics=diagnostics, kochin_theta=kochin_theta)
+                   diagnostics=diagnostics, kochin_theta=kochin_theta, field=_checked_field(field, mesh, arguments))
     if arguments.finite_depth:
         from wavebody.green.finite_depth import deep_water_frequencies
 
@@ -206,8 +213,8 @@ def frequency_results(mesh: Mesh, *, omega: Sequence[float], wave_direction: Seq
 
 
 def _frequencies(mesh: Mesh, arguments, *, symmetry, check: bool, irregular_frequency_removal: bool,
-                 lid: Mesh | None, progress: bool, diagnostics: bool,
-                 kochin_theta: Sequence[float] | None) -> Iterator[tuple[int, RawResults, FrequencyResult]]:
+                 lid: Mesh | None, progress: bool, diagnostics: bool, kochin_theta: Sequence[float] | None,
+                 field: FieldRequest | None) -> Iterator[tuple[int, RawResults, FrequencyResult]]:
     """The stages for checked arguments (see the module docstring)."""
     sym = resolve_symmetry(mesh, symmetry)
     if check:
@@ -216,10 +223,11 @@ def _frequencies(mesh: Mesh, arguments, *, symmetry, check: bool, irregular_freq
     problem = define_problem(mesh, arguments, symmetry=sym, lid=lid,
                              irregular_frequency_removal=irregular_frequency_removal, diagnostics=diagnostics,
                              kochin_theta=kochin_theta)
-    return _solved(problem, progress)
+    return _solved(problem, progress, field)
 
 
-def _solved(problem: Problem, progress: bool) -> Iterator[tuple[int, RawResults, FrequencyResult]]:
+def _solved(problem: Problem, progress: bool,
+            field: FieldRequest | None) -> Iterator[tuple[int, RawResults, FrequencyResult]]:
     prep = prepare(problem)
     indices = range(problem.arguments.omega.size)
     if progress:
@@ -231,6 +239,8 @@ def _solved(problem: Problem, progress: bool) -> Iterator[tuple[int, RawResults,
         # BLAS on one thread for the small products of each frequency; the large systems take more
         with blas_threads(1):
             record, result = _one_frequency(prep, float(problem.arguments.omega[i]), memory)
+        if field is not None:
+            record = _with_fields(record, result, field)
         yield i, record, result
 
 
@@ -251,6 +261,47 @@ def _one_frequency(prep: Prepared, w: float, memory: dict) -> tuple[RawResults, 
     system.release()
     log.debug("solved %s", system.label)
     return _record(prep, result, loads, far_field(result, loads) if problem.diagnostics else None), result
+
+
+def _with_fields(record: RawResults, result: FrequencyResult, request: FieldRequest) -> RawResults:
+    """``record`` with the potentials ``request`` asks for (:func:`wavebody.post.field.frequency_fields`)."""
+    values = frequency_fields(result, request)
+    if request.points.shape[0]:
+        values["field_points"] = request.points
+    if request.waterline:
+        values["waterline_points"] = waterline_edges(result.prepared.panels.corners)[1]
+    if request.hull:
+        values["panel_corners"] = result.prepared.panels.corners
+    return dataclasses.replace(record, **values)
+
+
+def _checked_field(request: FieldRequest | None, mesh: Mesh, arguments) -> FieldRequest | None:
+    """The request, checked against the water and the formulation (None when nothing is asked)."""
+    if request is None:
+        return None
+    if not isinstance(request, FieldRequest):
+        raise InputError(f"field = {type(request).__name__}: must be a wavebody.post.field.FieldRequest or None")
+    if not request.wanted:
+        return None
+    if request.points.shape[0] and arguments.formulation != "direct":
+        raise InputError("field points need the direct formulation (the default): the source formulation's "
+                         "sources are not kept")
+    pts = request.points
+    bad = ~np.all(np.isfinite(pts), axis=1)
+    if np.any(bad):
+        i = int(np.flatnonzero(bad)[0])
+        raise InputError(f"field point {i} = {pts[i].tolist()}: not a finite point")
+    high = pts[:, 2] > 1e-9
+    if np.any(high):
+        i = int(np.flatnonzero(high)[0])
+        raise InputError(f"field point {i} = {pts[i].tolist()} m is above the free surface z = 0")
+    if arguments.finite_depth:
+        low = pts[:, 2] < -arguments.water_depth * (1 + 1e-9)
+        if np.any(low):
+            i = int(np.flatnonzero(low)[0])
+            raise InputError(f"field point {i} = {pts[i].tolist()} m is below the sea bed (water depth "
+                             f"{arguments.water_depth:.6g} m)")
+    return request
 
 
 def _haskind_disagrees(prep: Prepared, loads: FrequencyLoads) -> bool:

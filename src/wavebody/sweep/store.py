@@ -35,6 +35,7 @@ Example
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import logging
@@ -84,6 +85,8 @@ def _plain(value: Any) -> Any:
     """JSON-ready copy: arrays and tuples become lists, numpy scalars Python numbers."""
     if isinstance(value, Mapping):
         return {str(k): _plain(v) for k, v in value.items()}
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):  # a field request: every value
+        return _plain({f.name: getattr(value, f.name) for f in dataclasses.fields(value)})
     if isinstance(value, np.ndarray):
         return _plain(value.tolist())
     if isinstance(value, (list, tuple)):
@@ -169,7 +172,9 @@ def _decode(item: Any) -> np.ndarray | None:
 
 _ARRAYS = ("omega", "wave_direction", "added_mass", "radiation_damping", "froude_krylov_force", "diffraction_force",
            "haskind_excitation_force", "rotation_center", "kochin_theta", "kochin_radiation", "kochin_diffraction",
-           "far_field_damping", "newman_damping", "irregular_wavenumbers", "lid_used")
+           "far_field_damping", "newman_damping", "irregular_wavenumbers", "lid_used", "field_points",
+           "field_inside", "field_potential", "field_gradient", "waterline_points", "waterline_potential",
+           "panel_corners", "panel_potential")
 _SCALARS = ("rho", "g", "water_depth", "body_size", "panel_size")
 
 
@@ -183,7 +188,7 @@ def _record(part: RawResults) -> dict[str, Any]:
 
 
 def _from_record(record: Mapping[str, Any]) -> RawResults:
-    kwargs: dict[str, Any] = {name: _decode(record[name]) for name in _ARRAYS}
+    kwargs: dict[str, Any] = {name: _decode(record.get(name)) for name in _ARRAYS}
     for name in ("kochin_theta", "irregular_wavenumbers"):
         if kwargs[name] is None:
             kwargs[name] = np.zeros(0)
