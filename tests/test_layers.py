@@ -39,7 +39,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     # the sweep writes its parts through io's atomic writer and builds datasets
     ("wavebody.sweep",),
     # the front door: solve() runs a sweep and returns a dataset
-    ("wavebody.api", "wavebody.api_bodies", "wavebody.front_steps", "wavebody.floating_body"),
+    ("wavebody.api", "wavebody.api_bodies", "wavebody.front_steps", "wavebody.floating_body", "wavebody.field"),
     ("wavebody.cli",),
 )
 

@@ -152,6 +152,12 @@ SCHEMA: tuple[SchemaEntry, ...] = (
     SchemaEntry("validity_flag", _O, "", "True where a check fails or an irregular frequency is near",
                 "variable", "bool", required=False),
     # ---------------------------------------------------------------- the wave field ([field])
+    SchemaEntry("field_point", _FP, "", "Index of the field point", "coordinate", "int", required=False),
+    SchemaEntry("waterline_point", ("waterline_point",), "", "Index of the waterline point", "coordinate", "int",
+                required=False),
+    SchemaEntry("panel", ("panel",), "", "Index of the hull panel (as solved)", "coordinate", "int",
+                required=False),
+    SchemaEntry("corner", ("corner",), "", "Index of the panel corner", "coordinate", "int", required=False),
     SchemaEntry("field_x", _FP, "m", "x of the field point", "coordinate", "float", required=False),
     SchemaEntry("field_y", _FP, "m", "y of the field point", "coordinate", "float", required=False),
     SchemaEntry("field_z", _FP, "m", "z of the field point", "coordinate", "float", required=False),

@@ -75,6 +75,7 @@ def field_totals(raw: RawResults, rao: np.ndarray | None = None,
     if raw.field_potential is not None:
         pts = np.asarray(raw.field_points, dtype=float)
         fdim = ("omega", "wave_direction", "field_point")
+        out["field_point"] = (("field_point",), np.arange(pts.shape[0]))
         for axis, name in enumerate(("field_x", "field_y", "field_z")):
             out[name] = (("field_point",), pts[:, axis])
         total = _total(raw.field_potential, n_dir, w, rao)
@@ -89,6 +90,7 @@ def field_totals(raw: RawResults, rao: np.ndarray | None = None,
             out["field_velocity"] = (fdim + ("space_coordinate",), _total(raw.field_gradient, n_dir, w, rao))
     if raw.waterline_potential is not None:
         pts = np.asarray(raw.waterline_points, dtype=float)
+        out["waterline_point"] = (("waterline_point",), np.arange(pts.shape[0]))
         out["waterline_x"] = (("waterline_point",), pts[:, 0])
         out["waterline_y"] = (("waterline_point",), pts[:, 1])
         runup = to_eta * _total(raw.waterline_potential, n_dir, w, rao)
@@ -102,6 +104,8 @@ def field_totals(raw: RawResults, rao: np.ndarray | None = None,
         inc, dif, rad = _split(raw.panel_potential, n_dir)
         triangle = np.all(corners[:, 3] == corners[:, 2], axis=1)
         center = np.where(triangle[:, None], corners[:, :3].mean(axis=1), corners.mean(axis=1))
+        out["panel"] = (("panel",), np.arange(corners.shape[0]))
+        out["corner"] = (("corner",), np.arange(4))
         out["panel_center"] = (("panel", "space_coordinate"), center)
         out["panel_corners"] = (("panel", "corner", "space_coordinate"), corners)
         out["panel_pressure"] = (pdim, to_p * _total(raw.panel_potential, n_dir, w, rao))

@@ -44,9 +44,9 @@ from wavebody.bem.symmetry import Planes, Rotation, resolve_symmetry
 from wavebody.checks.consistency import haskind_residual
 from wavebody.checks.preflight import preflight
 from wavebody.dofs import DOF_NAMES
+from wavebody.errors import InputError
 from wavebody.mesh.mesh import Mesh
 from wavebody.modes import ModeSet
-from wavebody.errors import InputError
 from wavebody.post.far_field import FarField, far_field
 from wavebody.post.field import FieldRequest, frequency_fields, waterline_edges
 from wavebody.post.loads import FrequencyLoads, frequency_loads, limit_added_mass
