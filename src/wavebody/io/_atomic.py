@@ -51,3 +51,40 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
     """Write ``data`` to ``path`` atomically (:func:`atomic_replace`)."""
     atomic_replace(path, lambda tmp: tmp.write_bytes(data))
 
+
+
+def atomic_replace_all(items, *, suffix: str = ".tmp") -> list[Path]:
+    """Create several files together: every one is written to a temporary file first, and only
+    when all are written are they moved over their targets, in the order given.
+
+    ``items`` is a sequence of ``(path, write)`` pairs, ``write(tmp)`` as in
+    :func:`atomic_replace`. A failed write removes every temporary file and leaves the targets
+    untouched, so a set of files that refer to each other (data files and the index naming them,
+    put last) is never left half made. Returns the target paths.
+    """
+    staged: list[tuple[Path, Path, int]] = []
+    try:
+        for path, write in items:
+            target = Path(path)
+            try:
+                mode = target.stat().st_mode & 0o7777
+            except OSError:
+                mode = 0o644
+            fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix, dir=target.parent)
+            os.close(fd)
+            tmp = Path(name)
+            staged.append((target, tmp, mode))
+            write(tmp)
+            with open(tmp, "rb+") as handle:
+                os.fsync(handle.fileno())
+            os.chmod(tmp, mode)
+        for target, tmp, _mode in staged:
+            os.replace(tmp, target)
+    except BaseException:
+        for _target, tmp, _mode in staged:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        raise
+    return [target for target, _tmp, _mode in staged]
