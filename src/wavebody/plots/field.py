@@ -57,9 +57,7 @@ def _describe(ds: xr.Dataset, i: int, j: int) -> str:
 def _cmap(name: str):
     from matplotlib import colormaps
 
-    cmap = colormaps[name].copy()
-    cmap.set_bad(_INSIDE_COLOR)
-    return cmap
+    return colormaps[name].with_extremes(bad=_INSIDE_COLOR)
 
 
 def _draw_waterlines(ax, meshes: fd.Meshes) -> None:
