@@ -10,13 +10,23 @@ and an arrow shows the direction the waves travel to.
 
 Example
 -------
->>> import wavebody as wb
->>> from wavebody.plots.field import plot_free_surface, animate_free_surface
+A plane wave along +x (per metre of amplitude) on a 21 x 17 grid, x fastest as the solver orders
+the grid's points:
+
+>>> import numpy as np
+>>> import xarray as xr
 >>> from wavebody.plots.common import save_figure
->>> hull = wb.shapes.vertical_cylinder(radius=1.0, draft=2.0, panels=300)
->>> ds = ...  # a results dataset with a [field] grid
->>> save_figure(plot_free_surface(ds, omega=1.5, wave_direction=0.0, meshes=hull), "eta.png")  # doctest: +SKIP
->>> animate_free_surface(ds, "eta.gif", omega=1.5, meshes=hull)  # doctest: +SKIP
+>>> from wavebody.plots.field import animate_free_surface, plot_free_surface
+>>> gx, gy = np.meshgrid(np.linspace(-5.0, 5.0, 21), np.linspace(-4.0, 4.0, 17))
+>>> eta = np.exp(1j * 1.5**2 / 9.81 * gx.ravel())[None, None, :]
+>>> ds = xr.Dataset({"free_surface_elevation": (("omega", "wave_direction", "field_point"), eta)},
+...                 coords={"omega": [1.5], "period": ("omega", [2 * np.pi / 1.5]), "wave_direction": [0.0],
+...                         "field_x": ("field_point", gx.ravel()), "field_y": ("field_point", gy.ravel())},
+...                 attrs={"field_grid": [21, 17]})
+>>> save_figure(plot_free_surface(ds, omega=1.5), "eta.png")
+PosixPath('eta.png')
+>>> animate_free_surface(ds, "eta.gif", omega=1.5, n_frames=4, dpi=30)
+PosixPath('eta.gif')
 """
 
 from __future__ import annotations

@@ -7,4 +7,6 @@
   and read;
 - :mod:`wavebody.io.results.csv_tables`: Garrison's dimensionless tables, one row per frequency
   and heading.
+- :mod:`wavebody.io.results.vtu`: the hull pressures as VTK ``.vtu`` files and ParaView ``.pvd``
+  collections, per frequency or over one period.
 """

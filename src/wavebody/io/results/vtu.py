@@ -28,10 +28,15 @@ Example
 -------
 >>> import numpy as np
 >>> from wavebody.mesh.shapes import sphere
->>> from wavebody.io.results.vtu import write_hull_pressure
+>>> from wavebody.io.results.vtu import panel_cells, vertex_average, write_hull_pressure
 >>> hull = sphere(radius=1.0, panels=100)
+>>> [(kind, len(cells)) for kind, cells in panel_cells(hull)]
+[('quad', 80), ('triangle', 20)]
+>>> bool(np.allclose(vertex_average(hull, np.full(hull.nb_faces, 2.0e3)), 2.0e3))
+True
 >>> p = {"pressure_total_beta0": np.ones((2, hull.nb_faces), dtype=complex)}
->>> [f.name for f in write_hull_pressure(".", hull, p, omega=[0.5, 1.0])]
+>>> # needs the optional meshio
+>>> [f.name for f in write_hull_pressure(".", hull, p, omega=[0.5, 1.0])]  # doctest: +SKIP
 ['hull_pressure_000.vtu', 'hull_pressure_001.vtu', 'hull_pressure.pvd']
 """
 
