@@ -49,8 +49,8 @@ _SNAPSHOT_CMAP = "RdBu_r"
 _INSIDE_COLOR = "0.78"  # grey where a point lies inside a body (NaN)
 _WATERLINE_COLOR = "k"
 _ARROW_COLOR = "k"
-TIME_NOTE = ("\u03b7(t) = Re[\u03b7 exp(-i\u03c9t)] per metre of incident wave amplitude A, phase relative to the "
-             "incident crest at the origin at t = 0; grey: inside a body")
+TIME_NOTE = ("\u03b7(t) = Re[\u03b7 exp(-i\u03c9t)] per metre of incident wave amplitude A,\n"
+             "phase relative to the incident crest at the origin at t = 0; grey: inside a body")
 _VARIABLE_NAMES = {"free_surface_elevation": "free-surface elevation",
                    "incident_elevation": "incident wave elevation"}
 
