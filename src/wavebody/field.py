@@ -181,7 +181,7 @@ def field_entries(raw, rao: np.ndarray | None, field: Field, *, modes=None, rota
     entries : dict
         ``{name: (dims, values)}`` for :func:`wavebody.dataset.builder.build_dataset`.
     attrs : dict
-        ``field_grid`` = [nx, ny] when the points come from a grid.
+        ``field_grid`` = [nx, ny] and ``field_grid_z`` (m) when the points come from a grid.
     """
     from wavebody.post.field_totals import field_totals
 
@@ -201,4 +201,5 @@ def field_entries(raw, rao: np.ndarray | None, field: Field, *, modes=None, rota
     attrs = {}
     if field.grid_shape is not None:
         attrs["field_grid"] = np.array(field.grid_shape, dtype=np.int64)
+        attrs["field_grid_z"] = float(field.grid["z"])
     return entries, attrs

@@ -28,7 +28,8 @@ _SECTIONS: dict[str, tuple[str, ...]] = {
     "waves": ("omega", "period", "nu", "directions", "length_scale"),
     "solver": ("formulation", "irregular_frequency_removal", "symmetry", "scheduler", "processes",
                "linear_solver"),
-    "output": ("directory", "formats", "plots"),
+    "output": ("directory", "formats", "plots", "hull_pressure"),
+    "field": ("points", "grid", "velocity", "runup"),
     "connection": ("bodies", "dof", "stiffness", "damping"),
     "system": ("external_mass", "external_damping", "external_stiffness"),
 }

@@ -46,10 +46,12 @@ from typing import Any
 from wavebody.cli._case_keys import _ARRAY_SECTIONS, _REQUIRED_SECTIONS, _SECTIONS, _fmt, _suggest
 from wavebody.cli.case_bodies import body_tables, connections_of, system_matrices
 from wavebody.cli.case_body import MAX_PANELS, _body
+from wavebody.cli.case_field import field_section
 from wavebody.cli.case_records import BodySpec, Environment, Output, ShapeSpec, Vector3, Waves
 from wavebody.cli.case_settings import _output, _solver
 from wavebody.cli.case_waves import MAX_DEGREES, MAX_FREQUENCIES, _environment, _waves
 from wavebody.errors import CaseError
+from wavebody.field import Field
 from wavebody.options import SolverOptions  # the one record of the solver options (API and case file)
 
 __all__ = [
@@ -87,6 +89,8 @@ class Case:
         The ``[[connection]]`` springs and dampers.
     system : dict
         ``[system]``: external matrices over the DOFs of all the bodies.
+    field : wavebody.Field or None
+        ``[field]`` (and ``[output] hull_pressure``): the wave field to compute.
     """
 
     environment: Environment
@@ -98,6 +102,7 @@ class Case:
     bodies: tuple[BodySpec, ...] = ()
     connections: tuple = ()
     system_matrices: dict = field(default_factory=dict)
+    field: Field | None = None
 
     def __post_init__(self) -> None:
         if not self.bodies:
@@ -161,8 +166,9 @@ def parse_case(data: Mapping[str, Any], *, source: str = "<case>", base_dir: str
     waves = _waves(source, tables["waves"], env)
     solver = _solver(source, tables["solver"])
     output = _output(source, tables["output"], base)
+    wave_field = field_section(source, data.get("field"), bool(output.hull_pressure))
     return Case(environment=env, body=bodies[0], waves=waves, solver=solver, output=output, bodies=bodies,
-                connections=connections, system_matrices=matrices)
+                connections=connections, system_matrices=matrices, field=wave_field)
 
 
 def _labels(bodies: tuple[BodySpec, ...], names: list[str]) -> list[str]:

@@ -189,8 +189,12 @@ class Output:
         Among ``"netcdf"``, ``"wamit"``, ``"csv"``.
     plots : bool
         Whether to draw plots.
+    hull_pressure : tuple of str
+        Where the hull's panel pressures go: among ``"vtu"`` (ParaView files) and ``"netcdf"``
+        (the results file); empty: not computed.
     """
 
     directory: Path = Path("results")
     formats: tuple[str, ...] = ("netcdf",)
     plots: bool = False
+    hull_pressure: tuple[str, ...] = ()

@@ -17,6 +17,7 @@ from wavebody.options import SolverOptions  # the one record of the solver optio
 _FORMULATIONS = ("direct", "source")
 _LINEAR_SOLVERS = ("auto", "lu", "gmres")
 _FORMATS = ("netcdf", "wamit", "csv")
+_HULL_PRESSURE = ("vtu", "netcdf")
 _PLANES = ("xz", "yz")
 _ROTATION = "rotation"
 
@@ -92,4 +93,12 @@ def _output(source: str, table: Mapping[str, Any], base_dir: Path) -> Output:
                 raise ctx.bad("formats", value, f"unknown format {_fmt(item)} (allowed: {', '.join(_FORMATS)}){hint}")
         formats = tuple(f for f in _FORMATS if f in items)
     plots = _bool(ctx, "plots", table["plots"]) if "plots" in table else out.plots
-    return Output(directory=directory, formats=formats, plots=plots)
+    hull_pressure = out.hull_pressure
+    if "hull_pressure" in table:
+        value = table["hull_pressure"]
+        items = [value] if isinstance(value, str) else value
+        if not isinstance(items, list) or not items or not all(v in _HULL_PRESSURE for v in items):
+            raise ctx.bad("hull_pressure", value, f"must be one of {', '.join(map(repr, _HULL_PRESSURE))} or a list "
+                          "of them (VTU files for ParaView, the results file)")
+        hull_pressure = tuple(v for v in _HULL_PRESSURE if v in items)
+    return Output(directory=directory, formats=formats, plots=plots, hull_pressure=hull_pressure)

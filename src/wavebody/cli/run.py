@@ -77,6 +77,8 @@ def _solve_kwargs(case: Case, *, lid: Mesh | None = None) -> dict:
         dofs=case.body.dofs,
         **case.solver.solver_kwargs(),
     )
+    if case.field is not None:
+        kwargs["field"] = case.field.request()
     if lid is not None and case.solver.irregular_frequency_removal:
         from wavebody.sweep.parts import portable_mesh
 
@@ -208,9 +210,20 @@ def _run_locked(case: Case, directory: Path, *, quiet: bool, results_name: str, 
     store = FrequencyStore(directory / f"{stem}{PARTIAL_SUFFIX}", sweep_fingerprint(mesh, fingerprint))
     resumed, store_note = _prepare_store(store, resume)
     statics, motion_note = _statics(mesh, case)
+    if case.field is not None:
+        from wavebody.field import check_field_points
+
+        check_field_points(case.field, mesh)
     raw = _solve_keeping(mesh, case, quiet=quiet, store=store, lid=lid)
     rao = _rao(case, raw, statics, motion_note)
-    ds = build_dataset(raw, length_scale=case.waves.length_scale, statics=statics, rao=rao)
+    entries, field_attrs = {}, {}
+    if case.field is not None:
+        from wavebody.field import field_entries
+
+        entries, field_attrs = field_entries(raw, rao, case.field, rotation_center=case.body.effective_rotation_center,
+                                             body_names=[case.body.name or mesh.name])
+    ds = build_dataset(raw, length_scale=case.waves.length_scale, statics=statics, rao=rao, fields=entries)
+    ds.attrs.update(field_attrs)
     path, written, notes = _write_outputs(ds, mesh, case, directory, results_name, motion_note)
     store.remove()
     if not quiet:
@@ -221,9 +234,10 @@ def _run_locked(case: Case, directory: Path, *, quiet: bool, results_name: str, 
 
 
 def _write_outputs(ds, mesh: Mesh, case: Case, directory: Path, results_name: str,
-                   motion_note: str | None) -> tuple[Path, list[Path], list[str]]:
-    """Write the results as ``[output]`` asks: netCDF, CSV, WAMIT files and plots; (the netCDF
-    file, every file written, notes on what was not)."""
+                   motion_note: str | None, meshes: list[Mesh] | None = None) -> tuple[Path, list[Path], list[str]]:
+    """Write the results as ``[output]`` asks: netCDF, CSV, WAMIT files, the hull pressures and
+    plots; (the netCDF file, every file written, notes on what was not). ``meshes`` are the
+    bodies' hulls (their waterlines drawn on the field's pictures; by default ``mesh``)."""
     from wavebody.io.results.netcdf import write_results
 
     stem = Path(results_name).stem
@@ -231,9 +245,15 @@ def _write_outputs(ds, mesh: Mesh, case: Case, directory: Path, results_name: st
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise WavebodyError(f"cannot create the output directory {directory}: {exc.strerror or exc}") from None
-    path = write_results(directory / results_name, ds)
+    from wavebody.cli.field_outputs import PANEL_VARIABLES, hull_pressure_files
+
+    pressures = case.output.hull_pressure
+    kept = ds if "netcdf" in pressures else ds.drop_vars([v for v in PANEL_VARIABLES if v in ds.variables])
+    path = write_results(directory / results_name, kept)
     written = [path]
     notes: list[str] = []
+    if "vtu" in pressures and "panel_pressure" in ds:
+        written += hull_pressure_files(ds, directory / f"{stem}_hull_pressure")
     if "csv" in case.output.formats:
         from wavebody.io.results.csv_tables import write_dimensionless_csv
 
@@ -243,7 +263,8 @@ def _write_outputs(ds, mesh: Mesh, case: Case, directory: Path, results_name: st
         written += files
         notes += wamit_notes
     if case.output.plots:
-        files, plot_note = _write_plots(ds, mesh, directory / PLOTS_DIR, "" if stem == "results" else f"{stem}_")
+        files, plot_note = _write_plots(ds, mesh, directory / PLOTS_DIR, "" if stem == "results" else f"{stem}_",
+                                        meshes or [mesh])
         written += files
         if plot_note:
             notes.append(plot_note)
@@ -264,7 +285,11 @@ def _run_system(case: Case, directory: Path, *, quiet: bool, results_name: str, 
                               water_depth=case.environment.depth, rho=case.environment.rho, g=case.environment.g,
                               length_scale=case.waves.length_scale, connections=case.connections,
                               **{key: np.asarray(value, float) for key, value in case.system_matrices.items()})
-    kwargs = prepared.solve_kwargs(case.solver)
+    kwargs = prepared.solve_kwargs(case.solver, case.field)
+    if case.field is not None:
+        from wavebody.field import check_field_points
+
+        check_field_points(case.field, prepared.hull, [b.name for b in bodies])
     if kwargs["lid"] is not None:
         from wavebody.sweep.parts import portable_mesh
 
@@ -282,9 +307,10 @@ def _run_system(case: Case, directory: Path, *, quiet: bool, results_name: str, 
             raise KeyboardInterrupt(f"{kept} of {len(case.waves.omega)} frequencies are kept in {store.directory}; "
                                     "continue with --resume") from None
         raise
-    ds = system_dataset(prepared, raw)
+    ds = system_dataset(prepared, raw, case.field)
     motion_note = ds.attrs.get("rao_note")
-    path, written, notes = _write_outputs(ds, prepared.hull, case, directory, results_name, motion_note)
+    path, written, notes = _write_outputs(ds, prepared.hull, case, directory, results_name, motion_note,
+                                          meshes=[b.mesh for b in bodies])
     store.remove()
     if not quiet:
         print("\n".join(_report_lines(case, ds, int(ds.attrs["nb_panels"]), time.perf_counter() - start,
@@ -407,7 +433,8 @@ def _write_wamit(ds, stem: Path, case: Case, motion_note: str | None) -> tuple[l
     return files, notes
 
 
-def _write_plots(ds, mesh: Mesh, folder: Path, prefix: str) -> tuple[list[Path], str | None]:
+def _write_plots(ds, mesh: Mesh, folder: Path, prefix: str,
+                meshes: list[Mesh] | None = None) -> tuple[list[Path], str | None]:
     """PNG plots of a run, with a note when matplotlib is missing: the mesh; the added mass and
     damping against omega (SI units) and against nu (Garrison's dimensionless form); per DOF, the
     excitation and the RAO against omega (nu on top), one curve per heading where they are not
@@ -449,6 +476,10 @@ def _write_plots(ds, mesh: Mesh, folder: Path, prefix: str) -> tuple[list[Path],
                 written.append(_png(folder / f"{prefix}{stem}_{dof.lower()}.png",
                                     lambda p, draw=draw, dof=dof, h=[float(betas[i]) for i in headings]: save_figure(
                                         draw(ds, dof, headings=h, rtol=PLOT_RELATIVE_FLOOR), p)))
+    if "runup" in ds or "free_surface_elevation" in ds:
+        from wavebody.cli.field_outputs import field_plots
+
+        written += field_plots(ds, meshes or [mesh], folder, prefix, _png)
     return written, None
 
 
