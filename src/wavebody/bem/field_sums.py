@@ -12,7 +12,8 @@ finite depth its sea-bed image) are integrated exactly over each panel
 (:func:`wavebody.green.rankine.panel_integrals`: exact near the panel, Gauss far from it) and the
 wave part by the rule the pair needs (the centroid far away, Gauss or a subdivided Gauss rule near
 the panel's image), as the influence matrices take them, so that points close to the hull get the
-exact near-field integrals rather than the centroid's value.
+exact near-field integrals rather than the centroid's value. The imaginary part (the propagating
+wave, smooth) comes from its plane-wave expansion, as products of factors.
 
 The same sweep over the panels adds up the solid angle the hull and its free-surface image
 subtend at x: 0 in the fluid, 4 pi inside a body (:func:`solid_angles`), which tells the points
@@ -26,7 +27,7 @@ from numba import njit, prange
 
 from wavebody._numba import install as _install_kernel_cache
 from wavebody.bem.panels import PanelArrays
-from wavebody.bem.wave_quadrature import M_INV_4PI, _entry, _imag, _real
+from wavebody.bem.wave_quadrature import M_INV_4PI, _entry, _real
 from wavebody.green.rankine import panel_integrals
 
 _install_kernel_cache()  # before the kernels below are decorated: their cache directory
@@ -76,7 +77,31 @@ def layer_potentials(points: np.ndarray, panels: PanelArrays, sources: np.ndarra
     p = panels
     _layer_sums(float(k), pts, np.zeros_like(pts), p.centers, p.normals, p.areas, p.radii, p.corners, p.qpoints,
                 p.qweights, finite, depth, tab, ftab, src, dip, use_dipoles, out, angle)
+    out += 1j * _imaginary_sums(float(k), pts, p, src, dip if use_dipoles else None, water_depth, ftab)
     return out, angle
+
+
+def _imaginary_sums(k: float, points: np.ndarray, p: PanelArrays, src: np.ndarray, dip: np.ndarray | None,
+                    water_depth: float, ftab) -> np.ndarray:
+    """The imaginary parts' sums (m, c): the propagating wave C Z(z) Z(zeta) J0(k R) is smooth, so
+    its plane-wave expansion (:mod:`wavebody.green.propagating`) gives them as products of
+    factors, by the rule the influence matrices take for their distant pairs (the centroid, or
+    the panel's Gauss rule where k r > 0.5) for every pair."""
+    from wavebody.bem.assembly import expansion_disk
+    from wavebody.green.propagating import Vertical, column_factors, directions_needed, row_factors
+
+    vertical = Vertical.finite(float(ftab[1]), float(water_depth)) if np.isfinite(water_depth) else Vertical.deep(k)
+    center, reach = expansion_disk([points, p.qpoints.reshape(-1, 3)])
+    m = directions_needed(vertical.k * 2.0 * reach)
+    gauss = (k * p.radii > 0.5)[:, None]
+    qpoints = np.where(gauss[:, :, None], p.qpoints, p.centers[:, None, :])
+    weights = np.where(gauss, p.qweights, np.where(np.arange(p.qweights.shape[1]) == 0, p.areas[:, None], 0.0))
+    rows = row_factors(vertical, points, None, center, m)
+    q_s, q_x = column_factors(vertical, qpoints, weights, p.normals if dip is not None else None, center, m)
+    out = rows @ (q_s.T @ src)
+    if dip is not None:
+        out -= rows @ (q_x.T @ dip)
+    return out
 
 
 def solid_angles(points: np.ndarray, panels: PanelArrays) -> np.ndarray:
@@ -136,13 +161,11 @@ def _layer_sums(k, points, fnormals, centers, normals, areas, radii, corners, qp
                 d_r += o[4]
             ws, wx = _entry(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
                             True, finite, tab, ftab, _real())
-            vs, vx = _entry(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                            True, finite, tab, ftab, _imag())
-            g = M_INV_4PI * complex(s_r + ws, vs)
+            g = M_INV_4PI * (s_r + ws)
             for col in range(c):
                 acc[col] += g * src[j, col]
             if use_dipoles:
-                d = M_INV_4PI * complex(d_r + wx, vx)
+                d = M_INV_4PI * (d_r + wx)
                 for col in range(c):
                     acc[col] -= d * dip[j, col]
         for col in range(c):
