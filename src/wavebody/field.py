@@ -19,13 +19,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from wavebody.errors import InputError
 from wavebody.mesh.mesh import Mesh
-from wavebody.post.field import FieldRequest
+
+if TYPE_CHECKING:
+    from wavebody.post.field import FieldRequest
 
 __all__ = ["Field", "check_field_points", "field_entries", "rigid_vertical_displacement"]
 
@@ -90,6 +92,8 @@ class Field:
 
     def request(self) -> FieldRequest:
         """The sweep's request (:class:`wavebody.post.field.FieldRequest`)."""
+        from wavebody.post.field import FieldRequest  # the kernels' module: numba only when solving
+
         return FieldRequest(points=self.all_points, gradient=bool(self.velocity), waterline=bool(self.runup),
                             hull=bool(self.hull_pressure))
 

@@ -6,13 +6,16 @@ from __future__ import annotations
 
 import logging
 import warnings
+from typing import TYPE_CHECKING
 
 from wavebody import validation
 from wavebody.errors import InputError, WavebodyWarning
 from wavebody.mesh.mesh import Mesh
 from wavebody.modes import ModeSet
 from wavebody.options import SolverOptions
-from wavebody.post.field import FieldRequest
+
+if TYPE_CHECKING:
+    from wavebody.post.field import FieldRequest
 
 __all__ = ["report_doubts", "hydrodynamics", "sweep_kwargs"]
 

@@ -40,8 +40,8 @@ BAD_CASES = [
     ("[environment]\ndept = 3.0\n" + BASE,
      "[environment] unknown key 'dept' (allowed: depth, rho, g); did you mean 'depth'?"),
     ("[envronment]\ndepth = 3.0\n" + BASE,
-     "unknown section [envronment] (allowed: [environment], [body], [waves], [solver], [output], [connection], "
-     "[system]); did you mean [environment]?"),
+     "unknown section [envronment] (allowed: [environment], [body], [waves], [solver], [output], [field], "
+     "[connection], [system]); did you mean [environment]?"),
     ("depth = 3.0\n" + BASE, "unknown top-level key 'depth' = 3.0 (keys belong in one of the sections"),
     (BODY, "missing section [waves]"),
     (WAVES, "missing section [body]"),

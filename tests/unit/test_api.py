@@ -49,7 +49,7 @@ def test_import_is_light_and_exports_the_front_door():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == sorted(["FloatingBody", "solve", "read_mesh", "write_mesh", "shapes", "read_results",
-                                         "Connection", "TabulatedMode", "FunctionMode",
+                                         "Connection", "TabulatedMode", "FunctionMode", "Field",
                                          "write_results", "SolverOptions", "InputError"])
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         wb.nope  # noqa: B018
