@@ -22,17 +22,223 @@ inside a hull from those in the water.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
+import numba
 import numpy as np
 from numba import njit, prange
 
 from wavebody._numba import install as _install_kernel_cache
+from wavebody.bem.linear import blas_threads
 from wavebody.bem.panels import PanelArrays
 from wavebody.bem.wave_quadrature import M_INV_4PI, _entry, _real
 from wavebody.green.rankine import panel_integrals
 
 _install_kernel_cache()  # before the kernels below are decorated: their cache directory
 
-__all__ = ["layer_potentials", "solid_angles"]
+__all__ = ["layer_potentials", "solid_angles", "cluster_pairs", "ClusterPairs", "ACA_TOLERANCE", "POINT_CLUSTER",
+           "PANEL_CLUSTER"]
+
+#: Field points and panels per leaf of the cluster trees (the near blocks' size).
+POINT_CLUSTER = 64
+PANEL_CLUSTER = 64
+#: A cluster pair is far (compressed) when the distance between their bounding boxes is at least
+#: this many times the larger box's diagonal.
+ADMISSIBLE = 0.5
+#: The adaptive cross approximation of a far block stops when the last cross is below this
+#: fraction of the block's (estimated) Frobenius norm; at most ACA_MAX_RANK crosses.
+ACA_TOLERANCE = 1e-6
+ACA_MAX_RANK = 48
+#: Points far from the whole hull go through its skeleton panels (:func:`_skeleton_sums`) when
+#: there are at least this many; the skeleton is found on a sample of them, to this tolerance.
+SKELETON_MIN_POINTS = 600
+SKELETON_SAMPLE = 240
+SKELETON_TOLERANCE = 1e-7
+
+
+@dataclass(frozen=True)
+class ClusterPairs:
+    """The blocks of the (points x panels) influence, in compact form for the kernels.
+
+    Cluster c of the points is ``points[point_start[c]:point_end[c]]`` (indices), of the panels
+    ``panels[panel_start[d]:panel_end[d]]``; ``pairs`` (b, 2) holds the (c, d) of each block."""
+
+    points: np.ndarray
+    point_start: np.ndarray
+    point_end: np.ndarray
+    panels: np.ndarray
+    panel_start: np.ndarray
+    panel_end: np.ndarray
+    pairs: np.ndarray
+
+
+@dataclass
+class _Tree:
+    """A cluster tree by recursive coordinate bisection: node c holds ``order[start[c]:end[c]]``,
+    its bounding box ``lo[c]``, ``hi[c]``, its children ``kids[c]`` (empty for a leaf)."""
+
+    order: np.ndarray
+    start: list
+    end: list
+    lo: list
+    hi: list
+    kids: list
+
+
+def _tree(centers: np.ndarray, boxes_lo: np.ndarray, boxes_hi: np.ndarray, leaf: int) -> _Tree:
+    order = np.arange(centers.shape[0])
+    tree = _Tree(order, [], [], [], [], [])
+
+    def node(a: int, b: int) -> int:
+        idx = tree.order[a:b]
+        c = len(tree.start)
+        tree.start.append(a)
+        tree.end.append(b)
+        tree.lo.append(boxes_lo[idx].min(axis=0))
+        tree.hi.append(boxes_hi[idx].max(axis=0))
+        tree.kids.append(())
+        if b - a > leaf:
+            axis = int(np.argmax(np.ptp(centers[idx], axis=0)))
+            tree.order[a:b] = idx[np.argsort(centers[idx, axis], kind="stable")]
+            mid = a + (b - a) // 2
+            tree.kids[c] = (node(a, mid), node(mid, b))
+        return c
+
+    node(0, centers.shape[0])
+    return tree
+
+
+def cluster_pairs(points: np.ndarray, panels: PanelArrays) -> tuple[ClusterPairs, ClusterPairs]:
+    """The near and the far blocks of the influence of ``panels`` on ``points``.
+
+    Points and panels are split into cluster trees (recursive coordinate bisection down to
+    :data:`POINT_CLUSTER` and :data:`PANEL_CLUSTER`); going down both trees from the roots, a
+    pair of clusters whose bounding boxes (the panels' with their corners) are at least
+    :data:`ADMISSIBLE` times the larger diagonal apart is a far block (smooth, of low numerical
+    rank), a pair of leaves that is not is a near block, and any other pair is split (the larger
+    cluster). The far blocks are as large as the geometry allows (an H-matrix partition)."""
+    corners = panels.corners
+    pt = _tree(points, points, points, POINT_CLUSTER)
+    qt = _tree(panels.centers, corners.min(axis=1), corners.max(axis=1), PANEL_CLUSTER)
+    near, far = [], []
+    todo = [(0, 0)]
+    while todo:
+        c, d = todo.pop()
+        gap = np.maximum(0.0, np.maximum(pt.lo[c] - qt.hi[d], qt.lo[d] - pt.hi[c]))
+        diag_p = float(np.linalg.norm(pt.hi[c] - pt.lo[c]))
+        diag_q = float(np.linalg.norm(qt.hi[d] - qt.lo[d]))
+        if float(np.linalg.norm(gap)) >= ADMISSIBLE * max(diag_p, diag_q):
+            far.append((c, d))
+        elif not pt.kids[c] and not qt.kids[d]:
+            near.append((c, d))
+        elif qt.kids[d] and (not pt.kids[c] or diag_q >= diag_p):
+            todo += [(c, e) for e in qt.kids[d]]
+        else:
+            todo += [(e, d) for e in pt.kids[c]]
+
+    def made(blocks):
+        arr = np.array(sorted(blocks, key=lambda cd: -(pt.end[cd[0]] - pt.start[cd[0]])
+                              * (qt.end[cd[1]] - qt.start[cd[1]])), dtype=np.int64).reshape(-1, 2)
+        return ClusterPairs(pt.order.astype(np.int64), np.array(pt.start, np.int64), np.array(pt.end, np.int64),
+                            qt.order.astype(np.int64), np.array(qt.start, np.int64), np.array(qt.end, np.int64),
+                            arr)
+
+    return made(near), made(far)
+
+
+def _shares(blocks: ClusterPairs, workers: int, far: bool) -> np.ndarray:
+    """The worker of each block: the largest first, each to the least loaded worker (the cost of a
+    near block its entries, of a far one its rows and columns; numba's parallel loop would cut
+    the list into contiguous runs, the large blocks all in the first)."""
+    p = blocks.point_end[blocks.pairs[:, 0]] - blocks.point_start[blocks.pairs[:, 0]]
+    q = blocks.panel_end[blocks.pairs[:, 1]] - blocks.panel_start[blocks.pairs[:, 1]]
+    cost = (p + q).astype(float) if far else (p * q).astype(float)
+    load = np.zeros(workers)
+    owner = np.empty(cost.size, dtype=np.int64)
+    for b in np.argsort(-cost, kind="stable"):
+        w = int(np.argmin(load))
+        owner[b] = w
+        load[w] += cost[b]
+    return owner
+
+
+def _remote(points: np.ndarray, panels: PanelArrays) -> np.ndarray:
+    """The points at least :data:`ADMISSIBLE` times the hull's bounding-box diagonal from its box."""
+    corners = panels.corners.reshape(-1, 3)
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
+    gap = np.maximum(0.0, np.maximum(lo - points, points - hi))
+    return np.linalg.norm(gap, axis=1) >= ADMISSIBLE * float(np.linalg.norm(hi - lo))
+
+
+def _skeleton_sums(k: float, points: np.ndarray, remote: np.ndarray, geometry: tuple, src: np.ndarray,
+                   dip: np.ndarray, use_dipoles: bool, out: np.ndarray) -> np.ndarray:
+    """The sums at the points ``remote`` (far from the whole hull) through skeleton panels.
+
+    Seen from afar the hull's influence has a low numerical rank: a column-pivoted QR of its S
+    and D rows at a random sample of the remote points picks r skeleton panels J and the
+    interpolation T with K(x, .) = K(x, J) [I T] (Halko, Martinsson & Tropp 2011, the
+    interpolative decomposition), so that each remote point needs its r entries with the
+    skeleton and the strengths gathered on it, src_J + T src_rest, instead of all n. The result
+    is checked at other remote points against the full sums; where the check fails (never seen)
+    the points are left to the blocks. Returns the (m,) mask of the points done."""
+    import scipy.linalg
+
+    centers = geometry[0]
+    n = centers.shape[0]
+    rng = np.random.default_rng(12345)
+    sample = rng.choice(remote, size=min(remote.size, SKELETON_SAMPLE), replace=False)
+    check = rng.choice(np.setdiff1d(remote, sample), size=min(remote.size - sample.size, 24), replace=False)
+    rows = np.empty((2 * sample.size, n))
+    _dense(k, points, np.zeros_like(points), *geometry, sample, rows)
+    corners = geometry[4].reshape(-1, 3)
+    scale = float(np.linalg.norm(np.ptp(corners, axis=0)))  # the D rows weigh as the S rows
+    rows[sample.size:] *= scale
+    # one BLAS thread: beside numba's threads (spinning after their loops) more only contend
+    with blas_threads(1):
+        _, r_fac, piv = scipy.linalg.qr(rows, mode="economic", pivoting=True, check_finite=False)
+        diag = np.abs(np.diag(r_fac))
+        rank = int(np.count_nonzero(diag > SKELETON_TOLERANCE * diag[0]))
+        if rank >= min(rows.shape) - 8:  # the sample does not tell the rank: leave it to the blocks
+            return np.zeros(points.shape[0], dtype=bool)
+        skeleton, others = piv[:rank], piv[rank:]
+        interp = scipy.linalg.solve_triangular(r_fac[:rank, :rank], r_fac[:rank, rank:], check_finite=False)
+        gathered = np.zeros_like(src)
+        gathered[skeleton] = src[skeleton] + interp @ src[others]
+        gathered_d = np.zeros_like(dip)
+        if use_dipoles:
+            gathered_d[skeleton] = dip[skeleton] + interp @ dip[others]
+    chunks = [remote[a:a + POINT_CLUSTER] for a in range(0, remote.size, POINT_CLUSTER)]
+    p_start = np.arange(len(chunks), dtype=np.int64) * POINT_CLUSTER
+    p_end = np.minimum(p_start + POINT_CLUSTER, remote.size)
+    pairs = np.stack([np.arange(len(chunks)), np.zeros(len(chunks), dtype=np.int64)], axis=1)
+    owner = np.arange(len(chunks), dtype=np.int64) % out.shape[0]
+    args = (k, points, np.zeros_like(points)) + geometry
+    trial = np.zeros((out.shape[0],) + out.shape[1:], dtype=out.dtype)
+    exact = np.zeros_like(trial)
+    one = np.zeros(1, dtype=np.int64)
+    for target, strengths, part in ((exact, (src, dip), np.arange(n, dtype=np.int64)),
+                                    (trial, (gathered, gathered_d), skeleton.astype(np.int64))):
+        _near_sums(*args, *strengths, use_dipoles, check.astype(np.int64), one, np.array([check.size]), part, one,
+                   np.array([part.size]), np.zeros((1, 2), dtype=np.int64), np.zeros(1, dtype=np.int64), target)
+    want, got = exact.sum(axis=0)[check], trial.sum(axis=0)[check]
+    if np.abs(got - want).max() > 100 * SKELETON_TOLERANCE * max(np.abs(want).max(), 1e-300):
+        return np.zeros(points.shape[0], dtype=bool)
+    _near_sums(*args, gathered, gathered_d, use_dipoles, remote.astype(np.int64), p_start, p_end,
+               skeleton.astype(np.int64), np.zeros(1, dtype=np.int64), np.array([rank], dtype=np.int64), pairs, owner,
+               out)
+    done = np.zeros(points.shape[0], dtype=bool)
+    done[remote] = True
+    return done
+
+
+def _near_box(points: np.ndarray, panels: PanelArrays) -> np.ndarray:
+    """The points that may be inside the hull: within its bounding box (its image above z = 0
+    included: a hull cut at z = 0 closes with it)."""
+    corners = panels.corners.reshape(-1, 3)
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
+    hi[2] = max(hi[2], -lo[2])
+    pad = 1e-9 * float(np.ptp(corners, axis=0).max())
+    return np.all((points >= lo - pad) & (points <= hi + pad), axis=1)
 
 
 def layer_potentials(points: np.ndarray, panels: PanelArrays, sources: np.ndarray, dipoles: np.ndarray | None,
@@ -75,9 +281,28 @@ def layer_potentials(points: np.ndarray, panels: PanelArrays, sources: np.ndarra
     finite = bool(np.isfinite(water_depth))
     depth = float(water_depth) if finite else 0.0
     p = panels
-    _layer_sums(float(k), pts, np.zeros_like(pts), p.centers, p.normals, p.areas, p.radii, p.corners, p.qpoints,
-                p.qweights, finite, depth, tab, ftab, src, dip, use_dipoles, out, angle)
+    geometry = (p.centers, p.normals, p.areas, p.radii, p.corners, p.qpoints, p.qweights, finite, depth, tab, ftab)
+    workers = numba.get_num_threads()
+    threads = np.zeros((workers, pts.shape[0], src.shape[1]), dtype=np.complex128)
+    rest = np.arange(pts.shape[0])
+    remote = _remote(pts, p)
+    if np.count_nonzero(remote) >= SKELETON_MIN_POINTS:
+        done = _skeleton_sums(float(k), pts, np.flatnonzero(remote), geometry, src, dip, use_dipoles, threads)
+        rest = rest[~done]
+    if rest.size:
+        near, far = cluster_pairs(pts[rest], p)
+        args = (float(k), pts, np.zeros_like(pts)) + geometry + (src, dip, use_dipoles)
+        for blocks, kernel in ((near, _near_sums), (far, _far_sums)):
+            if blocks.pairs.shape[0]:
+                extra = (ACA_TOLERANCE, ACA_MAX_RANK) if kernel is _far_sums else ()
+                owner = _shares(blocks, workers, far=kernel is _far_sums)
+                kernel(*args, rest[blocks.points], blocks.point_start, blocks.point_end, blocks.panels,
+                       blocks.panel_start, blocks.panel_end, blocks.pairs, *extra, owner, threads)
+    out += threads.sum(axis=0)
     out += 1j * _imaginary_sums(float(k), pts, p, src, dip if use_dipoles else None, water_depth, ftab)
+    near_hull = _near_box(pts, p)
+    if np.any(near_hull):
+        angle[near_hull] = solid_angles(pts[near_hull], p)
     return out, angle
 
 
@@ -133,41 +358,189 @@ def _angles(points, centers, normals, radii, corners, qpoints, qweights, angle):
         angle[i] = total
 
 
+
+
+@njit(cache=True, inline="always")
+def _pair(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite, depth, tab,
+          ftab, o):
+    """The real parts (S_ij, D_ij) of the influence of panel j at point i (the bracket's -1/4 pi
+    included): the Rankine terms exactly, the wave part by the pair's rule."""
+    px = points[i, 0]
+    py = points[i, 1]
+    pz = points[i, 2]
+    panel_integrals(px, py, pz, j, corners, normals, centers, radii, qpoints, qweights, o)
+    s_r = o[0]
+    d_r = o[4]
+    panel_integrals(px, py, -pz, j, corners, normals, centers, radii, qpoints, qweights, o)
+    s_r += o[0]
+    d_r += o[4]
+    if finite:
+        panel_integrals(px, py, -2.0 * depth - pz, j, corners, normals, centers, radii, qpoints, qweights, o)
+        s_r += o[0]
+        d_r += o[4]
+    ws, wx = _entry(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, True,
+                    finite, tab, ftab, _real())
+    return M_INV_4PI * (s_r + ws), M_INV_4PI * (d_r + wx)
+
+
 @njit(cache=True, parallel=True)
-def _layer_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite, depth, tab,
-                ftab, src, dip, use_dipoles, out, angle):
-    """Fill ``out`` and ``angle``: see :func:`layer_potentials`."""
-    m = points.shape[0]
-    n = centers.shape[0]
+def _near_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite, depth, tab,
+               ftab, src, dip, use_dipoles, p_idx, p_start, p_end, q_idx, q_start, q_end, pairs, owner, out):
+    """The near blocks' sums, entry by entry, into ``out[worker]`` (the blocks of ``owner``)."""
     c = src.shape[1]
-    for i in prange(m):
+    for tid in prange(out.shape[0]):
+        for b in range(pairs.shape[0]):
+            if owner[b] != tid:
+                continue
+            o = np.empty(5)
+            pc = pairs[b, 0]
+            qc = pairs[b, 1]
+            for a in range(p_start[pc], p_end[pc]):
+                i = p_idx[a]
+                for e in range(q_start[qc], q_end[qc]):
+                    j = q_idx[e]
+                    s_ij, d_ij = _pair(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qpoints,
+                                       qweights, finite, depth, tab, ftab, o)
+                    for col in range(c):
+                        out[tid, i, col] += s_ij * src[j, col]
+                    if use_dipoles:
+                        for col in range(c):
+                            out[tid, i, col] -= d_ij * dip[j, col]
+
+
+@njit(cache=True, parallel=True)
+def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite, depth, tab,
+              ftab, src, dip, use_dipoles, p_idx, p_start, p_end, q_idx, q_start, q_end, pairs, tol, max_rank, owner,
+              out):
+    """The far blocks' sums, each block's S and D (stacked, 2 p x q) by an adaptive cross
+    approximation with partial pivoting (Bebendorf 2000): crosses of one row and one column of
+    the remainder, each evaluated entry by entry, until the last cross is below ``tol`` of the
+    approximation's Frobenius norm; then S @ src - D @ dip through the factors, into
+    ``out[worker]`` (the blocks of ``owner``)."""
+    c = src.shape[1]
+    for tid in prange(out.shape[0]):
+        for b in range(pairs.shape[0]):
+            if owner[b] != tid:
+                continue
+            pc = pairs[b, 0]
+            qc = pairs[b, 1]
+            p0 = p_start[pc]
+            p = p_end[pc] - p0
+            q0 = q_start[qc]
+            q = q_end[qc] - q0
+            o = np.empty(5)
+            u = np.zeros((max_rank, 2 * p))
+            v = np.zeros((max_rank, q))
+            used = np.zeros(2 * p, dtype=np.bool_)
+            row = np.empty(q)
+            row_d = np.empty(q)
+            col = np.empty(2 * p)
+            # the D rows scaled by the clusters' distance: S and D then weigh alike in the norm
+            dist2 = 0.0
+            for axis in range(3):
+                mid_p = 0.0
+                mid_q = 0.0
+                for a in range(p):
+                    mid_p += points[p_idx[p0 + a], axis]
+                for e in range(q):
+                    mid_q += centers[q_idx[q0 + e], axis]
+                dist2 += (mid_p / p - mid_q / q) ** 2
+            scale = np.sqrt(dist2)
+            norm2 = 0.0
+            rank = 0
+            r_star = 0
+            while rank < max_rank:
+                used[r_star] = True
+                i = p_idx[p0 + (r_star % p)]
+                for e in range(q):  # the row of point i: its S and D entries at once
+                    row[e], row_d[e] = _pair(i, q_idx[q0 + e], k, points, fnormals, centers, normals, areas, radii,
+                                             corners, qpoints, qweights, finite, depth, tab, ftab, o)
+                if r_star >= p:
+                    for e in range(q):
+                        row[e] = row_d[e] * scale
+                for l in range(rank):
+                    f = u[l, r_star]
+                    for e in range(q):
+                        row[e] -= f * v[l, e]
+                j_star = 0
+                best = 0.0
+                for e in range(q):
+                    if abs(row[e]) > best:
+                        best = abs(row[e])
+                        j_star = e
+                if best == 0.0:  # this row is already represented: the next unused one
+                    nxt = -1
+                    for a in range(2 * p):
+                        if not used[a]:
+                            nxt = a
+                            break
+                    if nxt < 0:
+                        break
+                    r_star = nxt
+                    continue
+                pivot = row[j_star]
+                j = q_idx[q0 + j_star]
+                for a in range(p):  # the column of panel j: S rows, then D rows
+                    col[a], col[p + a] = _pair(p_idx[p0 + a], j, k, points, fnormals, centers, normals, areas, radii,
+                                               corners, qpoints, qweights, finite, depth, tab, ftab, o)
+                    col[p + a] *= scale
+                for l in range(rank):
+                    f = v[l, j_star]
+                    for a in range(2 * p):
+                        col[a] -= f * u[l, a]
+                uu = 0.0
+                vv = 0.0
+                for a in range(2 * p):
+                    u[rank, a] = col[a] / pivot
+                    uu += u[rank, a] * u[rank, a]
+                for e in range(q):
+                    v[rank, e] = row[e]
+                    vv += row[e] * row[e]
+                cross = 0.0
+                for l in range(rank):
+                    su = 0.0
+                    sv = 0.0
+                    for a in range(2 * p):
+                        su += u[l, a] * u[rank, a]
+                    for e in range(q):
+                        sv += v[l, e] * v[rank, e]
+                    cross += su * sv
+                norm2 += uu * vv + 2.0 * cross
+                rank += 1
+                if uu * vv <= tol * tol * norm2:
+                    break
+                r_star = -1
+                best = -1.0
+                for a in range(2 * p):
+                    if not used[a] and abs(col[a]) > best:
+                        best = abs(col[a])
+                        r_star = a
+                if r_star < 0:
+                    break
+            # the block's sums: S @ src - D @ dip = U_S (V src) - U_D (V dip)
+            for l in range(rank):
+                for col_i in range(c):
+                    vs = 0.0 + 0.0j
+                    vd = 0.0 + 0.0j
+                    for e in range(q):
+                        vs += v[l, e] * src[q_idx[q0 + e], col_i]
+                        if use_dipoles:
+                            vd += v[l, e] * dip[q_idx[q0 + e], col_i]
+                    for a in range(p):
+                        i = p_idx[p0 + a]
+                        out[tid, i, col_i] += u[l, a] * vs
+                        if use_dipoles:
+                            out[tid, i, col_i] -= u[l, p + a] / scale * vd
+
+
+@njit(cache=True, parallel=True)
+def _dense(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite, depth, tab, ftab,
+           rows_of, out):
+    """The real S rows (first half of ``out``) and D rows (second half) of the points ``rows_of``."""
+    m = rows_of.shape[0]
+    for a in prange(m):
         o = np.empty(5)
-        acc = np.zeros(c, dtype=np.complex128)
-        px = points[i, 0]
-        py = points[i, 1]
-        pz = points[i, 2]
-        total = 0.0
-        for j in range(n):
-            panel_integrals(px, py, pz, j, corners, normals, centers, radii, qpoints, qweights, o)
-            s_r = o[0]
-            d_r = o[4]
-            panel_integrals(px, py, -pz, j, corners, normals, centers, radii, qpoints, qweights, o)
-            s_r += o[0]
-            d_r += o[4]
-            total += d_r
-            if finite:
-                panel_integrals(px, py, -2.0 * depth - pz, j, corners, normals, centers, radii, qpoints, qweights, o)
-                s_r += o[0]
-                d_r += o[4]
-            ws, wx = _entry(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                            True, finite, tab, ftab, _real())
-            g = M_INV_4PI * (s_r + ws)
-            for col in range(c):
-                acc[col] += g * src[j, col]
-            if use_dipoles:
-                d = M_INV_4PI * (d_r + wx)
-                for col in range(c):
-                    acc[col] -= d * dip[j, col]
-        for col in range(c):
-            out[i, col] = acc[col]
-        angle[i] = total
+        i = rows_of[a]
+        for j in range(centers.shape[0]):
+            out[a, j], out[m + a, j] = _pair(i, j, k, points, fnormals, centers, normals, areas, radii, corners,
+                                              qpoints, qweights, finite, depth, tab, ftab, o)

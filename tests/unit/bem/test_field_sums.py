@@ -1,0 +1,96 @@
+"""The field kernel (wavebody.bem.field_sums): its sums against the influence matrices the solver
+assembles (an independent path: the hull's Block with the points as collocation points), every
+route of the compressed evaluation (near blocks, cross-approximated far blocks, the skeleton of
+the whole hull), the block partition and the solid angles."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import wavebody.bem.field_sums as fs
+from wavebody.bem.assembly import Block
+from wavebody.bem.panels import PanelArrays
+from wavebody.bem.wave_matrices import placeholder_finite_depth_table
+from wavebody.green.infinite_depth import load_deep_water_table
+from wavebody.mesh.shapes import sphere, vertical_cylinder
+
+
+def _tables(omega, depth, g=9.81):
+    t = load_deep_water_table()
+    tab = (t.meta, t.lut, t.rings, t.coef)
+    if np.isfinite(depth):
+        from wavebody.green.finite_depth import prepare_finite_depth
+        from wavebody.waves.dispersion import wavenumber
+
+        k = max(float(wavenumber(omega, depth, g)), omega ** 2 / g)
+        return k, tab, tuple(prepare_finite_depth(omega, depth, g))
+    return omega ** 2 / g, tab, placeholder_finite_depth_table()
+
+
+def _reference(points, panels, src, dip, k, depth, tab, ftab):
+    field = PanelArrays(np.ascontiguousarray(points), np.zeros_like(points), np.ones(len(points)),
+                        np.ones(len(points)), np.zeros((len(points), 4, 3)), np.zeros((len(points), 4, 3)),
+                        np.zeros((len(points), 4)))
+    s, d = Block(field, panels, True, depth).matrices(k, tab, ftab)
+    return s @ src - d @ dip
+
+
+def _cloud(rng, n):
+    """Points on the surface z = 0 and below it, near the hull and far from it (outside it)."""
+    r = np.concatenate([rng.uniform(1.05, 1.6, n // 3), rng.uniform(1.6, 9.0, n - n // 3)])
+    t = rng.uniform(0, 2 * np.pi, n)
+    z = np.where(rng.uniform(size=n) < 0.5, 0.0, -rng.uniform(0.0, 1.5, n))
+    return np.stack([r * np.cos(t), r * np.sin(t), z], axis=1)
+
+
+@pytest.mark.parametrize("depth", [np.inf, 3.0])
+def test_sums_equal_the_solver_influence_matrices(depth):
+    rng = np.random.default_rng(1)
+    hull = vertical_cylinder(1.0, draft=1.0, panels=500) if np.isfinite(depth) else sphere(1.0, panels=500)
+    panels = PanelArrays.from_mesh(hull)
+    points = _cloud(rng, 1500)  # enough far points for the skeleton route
+    src = rng.normal(size=(panels.n, 3)) + 1j * rng.normal(size=(panels.n, 3))
+    dip = rng.normal(size=(panels.n, 3)) + 1j * rng.normal(size=(panels.n, 3))
+    k, tab, ftab = _tables(1.8, depth)
+    got, _ = fs.layer_potentials(points, panels, src, dip, k, depth, tab, ftab)
+    want = _reference(points, panels, src, dip, k, depth, tab, ftab)
+    # the imaginary part's rule differs from the matrices' only within a few panels of the
+    # free-surface image (their finer rule there); elsewhere the two agree to the compression
+    assert np.abs(got - want).max() < 2e-5 * np.abs(want).max()
+    remote = fs._remote(points, panels)
+    assert remote.sum() >= fs.SKELETON_MIN_POINTS and (~remote).sum() > 100  # both routes taken
+
+
+def test_direct_route_alone_equals_the_compressed(monkeypatch):
+    rng = np.random.default_rng(2)
+    panels = PanelArrays.from_mesh(sphere(1.0, panels=300))
+    points = _cloud(rng, 900)
+    src = rng.normal(size=(panels.n, 2)) + 0j
+    k, tab, ftab = _tables(2.5, np.inf)
+    compressed, _ = fs.layer_potentials(points, panels, src, None, k, np.inf, tab, ftab)
+    monkeypatch.setattr(fs, "SKELETON_MIN_POINTS", 10 ** 9)
+    monkeypatch.setattr(fs, "ADMISSIBLE", 1e9)  # every block near: entry by entry
+    direct, _ = fs.layer_potentials(points, panels, src, None, k, np.inf, tab, ftab)
+    assert np.abs(compressed - direct).max() < 1e-5 * np.abs(direct).max()
+
+
+def test_blocks_cover_every_pair_once():
+    rng = np.random.default_rng(3)
+    panels = PanelArrays.from_mesh(sphere(1.0, panels=400))
+    points = _cloud(rng, 3000)
+    count = np.zeros((len(points), panels.n), dtype=int)
+    near, far = fs.cluster_pairs(points, panels)
+    for blocks in (near, far):
+        for c, d in blocks.pairs:
+            rows = blocks.points[blocks.point_start[c]:blocks.point_end[c]]
+            cols = blocks.panels[blocks.panel_start[d]:blocks.panel_end[d]]
+            count[np.ix_(rows, cols)] += 1
+    assert np.all(count == 1) and len(far.pairs) > 0 and len(near.pairs) > 0
+
+
+def test_solid_angle_tells_inside_from_outside():
+    panels = PanelArrays.from_mesh(vertical_cylinder(1.0, draft=2.0, panels=400))
+    points = np.array([[0.0, 0.0, -1.0], [0.3, 0.2, 0.0], [1.5, 0.0, -1.0], [0.0, 3.0, 0.0], [0.0, 0.0, -2.5]])
+    angle = fs.solid_angles(points, panels)
+    np.testing.assert_allclose(np.abs(angle), [4 * np.pi, 4 * np.pi, 0, 0, 0], atol=1e-4)  # the far panels by Gauss
