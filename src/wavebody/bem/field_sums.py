@@ -31,7 +31,8 @@ from numba import njit, prange
 from wavebody._numba import install as _install_kernel_cache
 from wavebody.bem.linear import blas_threads
 from wavebody.bem.panels import PanelArrays
-from wavebody.bem.wave_quadrature import M_INV_4PI, _entry, _real
+from wavebody.bem.wave_quadrature import M_INV_4PI, _accumulate, _deep_parts, _entry, _normal_part, _real, _rule
+from wavebody.green.infinite_depth import wave_terms
 from wavebody.green.rankine import panel_integrals
 
 _install_kernel_cache()  # before the kernels below are decorated: their cache directory
@@ -52,8 +53,8 @@ ACA_MAX_RANK = 48
 #: Points far from the whole hull go through its skeleton panels (:func:`_skeleton_sums`) when
 #: there are at least this many; the skeleton is found on a sample of them, to this tolerance.
 SKELETON_MIN_POINTS = 600
-SKELETON_SAMPLE = 240
-SKELETON_TOLERANCE = 1e-7
+SKELETON_SAMPLE = 160
+SKELETON_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
@@ -368,6 +369,24 @@ def _pair(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qp
     px = points[i, 0]
     py = points[i, 1]
     pz = points[i, 2]
+    s_r, d_r = _rankine(px, py, pz, j, centers, normals, radii, corners, qpoints, qweights, finite, depth, o)
+    cx = centers[j, 0]
+    cy = centers[j, 1]
+    cz = centers[j, 2]
+    d_img = np.sqrt((px - cx) ** 2 + (py - cy) ** 2 + (pz + cz) ** 2)
+    if _rule(d_img, radii[j], k) == 0:  # the centroid rule of _entry, inlined: no call per pair
+        ws, wx = _accumulate(px, py, pz, 0.0, 0.0, 0.0, cx, cy, cz, areas[j], normals[j, 0], normals[j, 1],
+                             normals[j, 2], k, True, finite, tab, ftab)
+    else:
+        ws, wx = _entry(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, True,
+                        finite, tab, ftab, _real())
+    return M_INV_4PI * (s_r + ws), M_INV_4PI * (d_r + wx)
+
+
+@njit(cache=True, inline="always")
+def _rankine(px, py, pz, j, centers, normals, radii, corners, qpoints, qweights, finite, depth, o):
+    """The Rankine terms (S, D) of panel j at the point p: the source, its free-surface image and
+    in finite depth its sea-bed image, integrated exactly (Gauss far away)."""
     panel_integrals(px, py, pz, j, corners, normals, centers, radii, qpoints, qweights, o)
     s_r = o[0]
     d_r = o[4]
@@ -378,34 +397,98 @@ def _pair(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qp
         panel_integrals(px, py, -2.0 * depth - pz, j, corners, normals, centers, radii, qpoints, qweights, o)
         s_r += o[0]
         d_r += o[4]
-    ws, wx = _entry(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, True,
-                    finite, tab, ftab, _real())
-    return M_INV_4PI * (s_r + ws), M_INV_4PI * (d_r + wx)
+    return s_r, d_r
+
+
+@njit(cache=True)
+def _line(i_of, j_of, count, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite,
+          depth, tab, ftab, s_out, d_out):
+    """The real (S, D) of ``count`` pairs (point ``i_of[e]``, panel ``j_of[e]``) into ``s_out``,
+    ``d_out``: a row (one point, many panels) or a column (many points, one panel) of a block.
+    In deep water the pairs of the centroid rule go through the batched kernel
+    (:func:`wavebody.green.infinite_depth.wave_terms`: its passes overlap from one entry to the
+    next), the others through :func:`_pair`'s rules."""
+    o = np.empty(5)
+    bx = np.empty(count)
+    by = np.empty(count)
+    brh = np.empty(count)
+    which = np.empty(count, dtype=np.int64)
+    nb = np.int64(0)
+    for e in range(count):
+        i = i_of[e]
+        j = j_of[e]
+        px = points[i, 0]
+        py = points[i, 1]
+        pz = points[i, 2]
+        cx = centers[j, 0]
+        cy = centers[j, 1]
+        cz = centers[j, 2]
+        d_img = np.sqrt((px - cx) ** 2 + (py - cy) ** 2 + (pz + cz) ** 2)
+        if not finite and _rule(d_img, radii[j], k) == 0:
+            s_r, d_r = _rankine(px, py, pz, j, centers, normals, radii, corners, qpoints, qweights, finite, depth, o)
+            s_out[e] = s_r
+            d_out[e] = d_r
+            rh = np.sqrt((px - cx) ** 2 + (py - cy) ** 2)
+            which[nb] = e
+            brh[nb] = rh
+            bx[nb] = k * rh
+            by[nb] = -k * (pz + cz)
+            nb += 1
+        else:
+            s_out[e], d_out[e] = _pair(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qpoints,
+                                       qweights, finite, depth, tab, ftab, o)
+            s_out[e] /= M_INV_4PI
+            d_out[e] /= M_INV_4PI
+    if nb > 0:
+        bf = np.empty(nb, dtype=np.complex128)
+        bfx = np.empty(nb, dtype=np.complex128)
+        work = np.empty((5, nb))
+        patch = np.empty(nb, dtype=np.int64)
+        wave_terms(bx, by, nb, bf, bfx, work, patch, tab[0], tab[1], tab[2], tab[3])
+        for t in range(nb):
+            e = which[t]
+            i = i_of[e]
+            j = j_of[e]
+            val, d_r, d_z, d_zeta = _deep_parts(k, work[2, t], bf[t], bfx[t])
+            inv_rh = 1.0 / brh[t] if brh[t] > 0.0 else 0.0
+            wx = _normal_part(points[i, 0] - centers[j, 0], points[i, 1] - centers[j, 1], inv_rh, d_r, d_z, d_zeta,
+                              0.0, 0.0, 0.0, normals[j, 0], normals[j, 1], normals[j, 2], True)
+            s_out[e] += areas[j] * val
+            d_out[e] += areas[j] * wx
+    for e in range(count):
+        s_out[e] *= M_INV_4PI
+        d_out[e] *= M_INV_4PI
 
 
 @njit(cache=True, parallel=True)
 def _near_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite, depth, tab,
                ftab, src, dip, use_dipoles, p_idx, p_start, p_end, q_idx, q_start, q_end, pairs, owner, out):
-    """The near blocks' sums, entry by entry, into ``out[worker]`` (the blocks of ``owner``)."""
+    """The near blocks' sums, row by row (:func:`_line`), into ``out[worker]`` (the blocks of
+    ``owner``)."""
     c = src.shape[1]
     for tid in prange(out.shape[0]):
         for b in range(pairs.shape[0]):
             if owner[b] != tid:
                 continue
-            o = np.empty(5)
             pc = pairs[b, 0]
             qc = pairs[b, 1]
+            q = q_end[qc] - q_start[qc]
+            cols = q_idx[q_start[qc]:q_end[qc]]
+            s_row = np.empty(q)
+            d_row = np.empty(q)
+            rows = np.empty(q, dtype=np.int64)
             for a in range(p_start[pc], p_end[pc]):
                 i = p_idx[a]
-                for e in range(q_start[qc], q_end[qc]):
-                    j = q_idx[e]
-                    s_ij, d_ij = _pair(i, j, k, points, fnormals, centers, normals, areas, radii, corners, qpoints,
-                                       qweights, finite, depth, tab, ftab, o)
+                rows[:] = i
+                _line(rows, cols, q, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                      finite, depth, tab, ftab, s_row, d_row)
+                for e in range(q):
+                    j = cols[e]
                     for col in range(c):
-                        out[tid, i, col] += s_ij * src[j, col]
+                        out[tid, i, col] += s_row[e] * src[j, col]
                     if use_dipoles:
                         for col in range(c):
-                            out[tid, i, col] -= d_ij * dip[j, col]
+                            out[tid, i, col] -= d_row[e] * dip[j, col]
 
 
 @njit(cache=True, parallel=True)
@@ -428,13 +511,18 @@ def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoi
             p = p_end[pc] - p0
             q0 = q_start[qc]
             q = q_end[qc] - q0
-            o = np.empty(5)
             u = np.zeros((max_rank, 2 * p))
             v = np.zeros((max_rank, q))
             used = np.zeros(2 * p, dtype=np.bool_)
             row = np.empty(q)
             row_d = np.empty(q)
             col = np.empty(2 * p)
+            col_s = np.empty(p)
+            col_d = np.empty(p)
+            cols = q_idx[q0:q0 + q]
+            rows_p = p_idx[p0:p0 + p]
+            row_i = np.empty(q, dtype=np.int64)
+            col_j = np.empty(p, dtype=np.int64)
             # the D rows scaled by the clusters' distance: S and D then weigh alike in the norm
             dist2 = 0.0
             for axis in range(3):
@@ -452,9 +540,9 @@ def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoi
             while rank < max_rank:
                 used[r_star] = True
                 i = p_idx[p0 + (r_star % p)]
-                for e in range(q):  # the row of point i: its S and D entries at once
-                    row[e], row_d[e] = _pair(i, q_idx[q0 + e], k, points, fnormals, centers, normals, areas, radii,
-                                             corners, qpoints, qweights, finite, depth, tab, ftab, o)
+                row_i[:] = i  # the row of point i: its S and D entries at once
+                _line(row_i, cols, q, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                      finite, depth, tab, ftab, row, row_d)
                 if r_star >= p:
                     for e in range(q):
                         row[e] = row_d[e] * scale
@@ -480,10 +568,12 @@ def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoi
                     continue
                 pivot = row[j_star]
                 j = q_idx[q0 + j_star]
-                for a in range(p):  # the column of panel j: S rows, then D rows
-                    col[a], col[p + a] = _pair(p_idx[p0 + a], j, k, points, fnormals, centers, normals, areas, radii,
-                                               corners, qpoints, qweights, finite, depth, tab, ftab, o)
-                    col[p + a] *= scale
+                col_j[:] = j  # the column of panel j: S rows, then D rows
+                _line(rows_p, col_j, p, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                      finite, depth, tab, ftab, col_s, col_d)
+                for a in range(p):
+                    col[a] = col_s[a]
+                    col[p + a] = col_d[a] * scale
                 for l in range(rank):
                     f = v[l, j_star]
                     for a in range(2 * p):
@@ -538,9 +628,13 @@ def _dense(k, points, fnormals, centers, normals, areas, radii, corners, qpoints
            rows_of, out):
     """The real S rows (first half of ``out``) and D rows (second half) of the points ``rows_of``."""
     m = rows_of.shape[0]
+    n = centers.shape[0]
+    cols = np.arange(n)
     for a in prange(m):
-        o = np.empty(5)
-        i = rows_of[a]
-        for j in range(centers.shape[0]):
-            out[a, j], out[m + a, j] = _pair(i, j, k, points, fnormals, centers, normals, areas, radii, corners,
-                                              qpoints, qweights, finite, depth, tab, ftab, o)
+        rows = np.full(n, rows_of[a])
+        s_row = np.empty(n)
+        d_row = np.empty(n)
+        _line(rows, cols, n, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite,
+              depth, tab, ftab, s_row, d_row)
+        out[a] = s_row
+        out[m + a] = d_row
