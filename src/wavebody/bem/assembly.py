@@ -41,14 +41,19 @@ class Block:
     ``pair_symmetric`` says that the collocation points are the panel centroids of ``src`` under
     an involutive horizontal isometry (the identity or a mirror), so that the wave kernel of the
     pair (i, j) also serves the pair (j, i) (see :func:`wavebody.bem.wave_matrices.wave_influence`).
+    ``twins`` (:class:`~wavebody.bem.twins.Twins`, with ``pair_symmetric``): the bodies whose block
+    on themselves is another body's, copied rather than worked out (Rankine and wave parts, and
+    the imaginary parts' near corrections).
     """
 
     def __init__(self, field: PanelArrays, src: PanelArrays, want_d: bool, water_depth: float,
                  keep_parts: bool = False, pair_symmetric: bool = False, rotation_order: int = 0,
-                 plane_waves: tuple[np.ndarray, float] | None = None):
+                 plane_waves: tuple[np.ndarray, float] | None = None, twins=None):
         from wavebody.bem.wave_matrices import wave_influence
 
         self._wave = wave_influence
+        self.twins = twins if pair_symmetric and not rotation_order else None
+        twins = self.twins
         self.field, self.src, self.want_d = field, src, want_d
         self.water_depth = float(water_depth)
         self._near = None  # the pairs near the free-surface image (their imaginary parts' finer rule)
@@ -59,15 +64,15 @@ class Block:
         self.parts = None  # (S0, S1, X0, X1): the source and its free-surface image, if kept
         args = (field.centers, field.normals, src.centers, src.normals, src.corners, src.radii, src.qpoints,
                 src.qweights)
-        s_r, x_r = rankine_influence(*args, False, 0.0, want_d)
+        s_r, x_r = rankine_influence(*args, False, 0.0, want_d, twins=twins)
         if keep_parts:  # the zero- and infinite-frequency limits need the source and its image apart
-            s_b, x_b = rankine_influence(*args, True, 0.0, want_d)
+            s_b, x_b = rankine_influence(*args, True, 0.0, want_d, twins=twins)
             self.parts = (s_r, s_b, x_r, x_b)
             s_r, x_r = s_r + s_b, x_r + x_b
         else:  # images added in place: never more than two N x N float arrays
-            rankine_influence(*args, True, 0.0, want_d, add_to=(s_r, x_r))
+            rankine_influence(*args, True, 0.0, want_d, add_to=(s_r, x_r), twins=twins)
         if self.finite:
-            rankine_influence(*args, True, -float(water_depth), want_d, add_to=(s_r, x_r))
+            rankine_influence(*args, True, -float(water_depth), want_d, add_to=(s_r, x_r), twins=twins)
         self.s_rankine, self.x_rankine = s_r, x_r
         self._cluster_inverses: dict = {}
 
@@ -111,9 +116,13 @@ class Block:
         if self._near is None:
             from wavebody.bem.near_imaginary import near_pattern
 
-            self._near = near_pattern(f.centers, s.centers, s.radii)
+            self._near = (near_pattern(f.centers, s.centers, s.radii), None)
+            if self.twins is not None:
+                from wavebody.bem.twins import twin_pattern
+
+                self._near = twin_pattern(self._near[0], self.twins)
         c_s, c_x = near_imaginary(k, f.centers, f.normals, s.centers, s.normals, s.areas, s.radii, s.corners,
-                                  s.qpoints, s.qweights, self.want_d, self.finite, tab, ftab, self._near)
+                                  s.qpoints, s.qweights, self.want_d, self.finite, tab, ftab, *self._near)
         if self.want_d:
             return (p_s, q_s, c_s), (p_s, q_x, c_x)
         return (p_s, q_s, c_s), (row_factors(vertical, f.centers, f.normals, self.center, m), q_s, c_x)
@@ -127,7 +136,7 @@ class Block:
         f, s = self.field, self.src
         s_re, x_re = self._wave(k, f.centers, f.normals, s.centers, s.normals, s.areas, s.radii, s.corners, s.qpoints,
                                 s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab,
-                                self.pair_symmetric, vn, self.rotation_order)
+                                self.pair_symmetric, vn, self.rotation_order, self.twins)
         (p_s, q_s, c_s), (p_x, q_x, c_x) = self.imaginary_factors(k, tab, ftab)
         x = SplitMatrix(x_re, p_x, q_x, c_x)
         if vn is not None:
@@ -195,10 +204,13 @@ class SymmetricBlock:
     of (p, i, j) serves (n - p, j, i)). The characters' matrices are the sums
     sum_g conj(chi(g)) A(g x_i, H_j) (:meth:`~wavebody.bem.symmetry.Planes.combine`,
     :meth:`~wavebody.bem.symmetry.Rotation.combine`, the latter an FFT over the blocks).
+    ``twins``, when ``field is src``: a function of a block's collocation points that gives its
+    identical bodies (:class:`~wavebody.bem.twins.Twins` or None) for the pair-symmetric blocks.
     """
 
     def __init__(self, field: PanelArrays, src: PanelArrays, sym: Planes | Rotation, want_d: bool,
-                 water_depth: float, keep_parts: bool = False, plane_waves: tuple[np.ndarray, float] | None = None):
+                 water_depth: float, keep_parts: bool = False, plane_waves: tuple[np.ndarray, float] | None = None,
+                 twins=None):
 
         self.sym = sym
         self.shape = (sym.order, field.n, src.n)
@@ -211,7 +223,8 @@ class SymmetricBlock:
             groups = [([image], field is src) for image in images]
         self.blocks = [Block(stacked_fields(fields), src, want_d, water_depth, keep_parts=keep_parts,
                               pair_symmetric=pair, rotation_order=rotation if len(fields) > 1 else 0,
-                              plane_waves=plane_waves)
+                              plane_waves=plane_waves,
+                              twins=twins(fields[0]) if twins is not None and pair and len(fields) == 1 else None)
                        for fields, pair in groups if fields]
 
     def _combined(self, per_block: list[np.ndarray]) -> np.ndarray:

@@ -84,7 +84,7 @@ def _near_imaginary(k, fpoints, fnormals, centers, normals, areas, radii, corner
 
 
 def near_imaginary(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d, finite,
-                   tab, ftab, pattern):
+                   tab, ftab, pattern, shared=None):
     """The imaginary parts' corrections of the pairs whose rule is finer than their column's.
 
     The imaginary parts are given in separable form (:mod:`wavebody.green.propagating`) with one
@@ -97,7 +97,9 @@ def near_imaginary(k, fpoints, fnormals, centers, normals, areas, radii, corners
     4.5 % above, both outside the validation's 1e-3 (about 3 %), which one rule per entry meets.
 
     Parameters are those of :func:`wavebody.bem.wave_matrices.wave_influence`, with ``pattern`` from
-    :func:`near_pattern`.
+    :func:`near_pattern`, or with identical bodies from :func:`wavebody.bem.twins.twin_pattern`
+    and ``shared`` the entries worked out (rows, columns) and where each entry of ``pattern``
+    takes its value among them.
 
     Returns
     -------
@@ -107,12 +109,17 @@ def near_imaginary(k, fpoints, fnormals, centers, normals, areas, radii, corners
     import scipy.sparse
 
     offsets, cols = pattern
-    out_s = np.empty(cols.size)
-    out_x = np.empty(cols.size)
-    if cols.size:
-        rows = np.repeat(np.arange(fpoints.shape[0], dtype=np.int64), np.diff(offsets))
+    if shared is None:
+        rows, own_cols, gather = np.repeat(np.arange(fpoints.shape[0], dtype=np.int64), np.diff(offsets)), cols, None
+    else:
+        rows, own_cols, gather = shared
+    out_s = np.empty(own_cols.size)
+    out_x = np.empty(own_cols.size)
+    if own_cols.size:
         _near_imaginary(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, want_d,
-                        finite, tab, ftab, rows, cols, out_s, out_x)
+                        finite, tab, ftab, rows, own_cols, out_s, out_x)
+    if gather is not None:
+        out_s, out_x = out_s[gather], out_x[gather]
     shape = (fpoints.shape[0], centers.shape[0])
 
     def csr(values):

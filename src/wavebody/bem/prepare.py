@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import logging
+
 import numpy as np
 
 from wavebody.bem.assembly import Block, SymmetricBlock, expansion_disk
@@ -18,6 +20,8 @@ from wavebody.bem.panels import PanelArrays, generalized_normals
 from wavebody.bem.problem import Problem, horizontal_radius
 
 __all__ = ["Prepared", "prepare"]
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -111,9 +115,12 @@ def prepare(problem: Problem) -> Prepared:
     reduced = None
     if sym is not None:
         reduced = PanelArrays.from_mesh(sym.reduced(mesh))
-        hull = SymmetricBlock(reduced, reduced, sym, want_d, args.water_depth, keep_parts=limits, plane_waves=disk)
+        hull = SymmetricBlock(reduced, reduced, sym, want_d, args.water_depth, keep_parts=limits, plane_waves=disk,
+                              twins=lambda field: _twins(field, reduced, args.modes))
     else:
-        hull = Block(p, p, want_d, args.water_depth, keep_parts=limits, pair_symmetric=True, plane_waves=disk)
+        twins = _twins(p, p, args.modes)
+        hull = Block(p, p, want_d, args.water_depth, keep_parts=limits, pair_symmetric=True, plane_waves=disk,
+                     twins=twins)
     t = load_deep_water_table()
     return Prepared(
         problem=problem, panels=p, normals=nrm, weighted=nrm * p.areas[:, None], hull=hull,
@@ -123,3 +130,15 @@ def prepare(problem: Problem) -> Prepared:
         extent=float(np.hypot(*np.ptp(mesh.vertices[:, :2], axis=0))),
         radius=horizontal_radius(mesh, sym),
         _disk=disk, _reduced=reduced)
+
+
+def _twins(field: PanelArrays, src: PanelArrays, modes):
+    """The identical bodies of a several-body hull (:func:`wavebody.bem.twins.find_twins`), or None."""
+    if modes is None or not modes.several:
+        return None
+    from wavebody.bem.twins import find_twins
+
+    twins = find_twins(field, src, modes.owner(src.centers))
+    if twins is not None:
+        log.debug("identical bodies: panels %s share their self-influence", twins.copies)
+    return twins

@@ -20,14 +20,16 @@ from wavebody.green.rankine import EXACT_RADIUS_FACTOR, panel_integrals
 
 
 def rankine_influence(fpoints, fnormals, centers, normals, corners, radii, qpoints, qweights, mirror, z_plane,
-                      want_d, add_to=None):
+                      want_d, add_to=None, twins=None):
     """Return (S, X) for the source 1/r (``mirror`` False) or its image in z = ``z_plane``.
 
     Rows are the field points ``fpoints`` (with normals ``fnormals``, used for K), columns the
     panels. X is the dipole matrix D if ``want_d`` else the normal-gradient matrix K. With
     ``add_to = (S0, X0)`` (float (m, n) arrays) the integrals are added to those arrays in place
     and they are returned (no new N x N arrays: the sums of the source and its images are formed
-    without holding the parts).
+    without holding the parts). With ``twins`` (:class:`wavebody.bem.twins.Twins`, m = n: the
+    panels on themselves or on their mirror image) the twins' blocks are copied from their
+    sources', not integrated.
     """
     m = fpoints.shape[0]
     n = centers.shape[0]
@@ -40,15 +42,20 @@ def rankine_influence(fpoints, fnormals, centers, normals, corners, radii, qpoin
         if s.shape != (m, n) or x.shape != (m, n) or s.dtype != np.float64 or x.dtype != np.float64:
             raise ValueError(f"add_to must be two float arrays of shape {(m, n)}")
         add = True
+    group = twins.group if twins is not None else np.full(0, -1, dtype=np.int64)
     _rankine_kernel(fpoints, fnormals, centers, normals, corners, radii, qpoints, qweights, mirror, z_plane, want_d,
-                    s, x, add)
+                    s, x, add, group)
+    if twins is not None:
+        twins.fill(s)
+        twins.fill(x)
     return s, x
 
 
 @njit(cache=True, parallel=True)
 def _rankine_kernel(fpoints, fnormals, centers, normals, corners, radii, qpoints, qweights, mirror, z_plane,
-                    want_d, s, x, add):
-    """Fill (or, with ``add``, add to) ``s`` and ``x``: see :func:`rankine_influence`."""
+                    want_d, s, x, add, group):
+    """Fill (or, with ``add``, add to) ``s`` and ``x``, but the entries (i, j) with
+    ``group[i] == group[j] >= 0`` (``group`` empty: none): see :func:`rankine_influence`."""
     m = fpoints.shape[0]
     n = centers.shape[0]
     sz = -1.0 if mirror else 1.0
@@ -60,7 +67,10 @@ def _rankine_kernel(fpoints, fnormals, centers, normals, corners, radii, qpoints
         nix = fnormals[i, 0]
         niy = fnormals[i, 1]
         niz = fnormals[i, 2] * sz
+        copies = group.shape[0] > 0 and group[i] >= 0
         for j in range(n):
+            if copies and group[j] == group[i]:
+                continue
             panel_integrals(px, py, pz, j, corners, normals, centers, radii, qpoints, qweights, out)
             if want_d:
                 xv = out[4]

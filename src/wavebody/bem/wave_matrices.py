@@ -106,7 +106,7 @@ def _with_rankine(ri, j, rj, i, s_ij, x_ij, s_ji, x_ji, s_rankine, x_rankine):
 
 
 def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
-                   x_rankine, want_d, finite, tab, ftab, pair_symmetric=False, vn=None, rotation_order=0):
+                   x_rankine, want_d, finite, tab, ftab, pair_symmetric=False, vn=None, rotation_order=0, twins=None):
     """Real parts of the influence matrices at one frequency.
 
     The imaginary parts (the propagating wave, a smooth function of low numerical rank) are not
@@ -142,6 +142,10 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
         column j and that of rotation n - p, row j and column i then share one kernel evaluation
         when both take the centroid rule (the rotations by 2 pi p / n and -2 pi p / n are
         inverse isometries).
+    twins : Twins, optional
+        With ``pair_symmetric``: ranges of panels whose block on itself is that of an earlier
+        range (identical bodies, :mod:`wavebody.bem.twins`; their ``s_rankine`` and
+        ``x_rankine`` blocks equal too): those entries are copied, not worked out.
 
     Returns
     -------
@@ -166,13 +170,46 @@ def wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners
     # allocator does not): fewer page faults and TLB misses as the tiles write their transposes
     s_out = np.empty((m, centers.shape[0]) if store_s else (0, 0))
     x_out = np.empty((m, centers.shape[0]))
+    if twins is not None and pair_symmetric and not rot and m == centers.shape[0]:
+        return _with_twins(twins, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
+                           s_rankine, x_rankine, want_d, finite, tab, ftab, vn, vn_parts, acc, s_out, x_out)
     _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
                     x_rankine, want_d, finite, tab, ftab, pair_symmetric, vn_parts, acc, rot, s_out, x_out)
     if store_s:
         return s_out, x_out
+    return _streamed(acc, vn), x_out
+
+
+def _streamed(acc: np.ndarray, vn: np.ndarray) -> np.ndarray:
+    """(Re S) @ vn, complex (m, c), from the threads' accumulators of its real and imaginary parts."""
     total = acc.sum(axis=0)
     c = vn.shape[1]
-    return total[:, :c] + 1j * total[:, c:], x_out
+    return total[:, :c] + 1j * total[:, c:]
+
+
+def _with_twins(twins, k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
+                x_rankine, want_d, finite, tab, ftab, vn, vn_parts, acc, s_out, x_out):
+    """:func:`wave_influence` of a pair-symmetric block with identical bodies: the pair tiles leave
+    out the copied entries (and, S not stored, keep the source blocks of S), which are then copied
+    (X, S) or multiplied (the copies' part of S @ vn: the source block of S times their rows of vn)."""
+    store_s = vn is None
+    group = twins.group
+    if store_s:
+        keep_src = keep_row = np.full(0, -1, dtype=np.int64)
+        s_keep = np.empty((0, 0))
+    else:
+        keep_src, keep_row, size = twins.keep_index()
+        s_keep = np.empty((size, size))
+    _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
+                      x_rankine, want_d, finite, tab, ftab, vn_parts, acc, group, keep_src, keep_row, s_keep, s_out,
+                      x_out)
+    twins.fill(x_out)
+    if store_s:
+        return twins.fill(s_out), x_out
+    for a0, b0, length in twins.copies:
+        r0 = keep_row[a0]
+        acc[0, b0:b0 + length] += s_keep[r0:r0 + length, r0:r0 + length] @ vn_parts[b0:b0 + length]
+    return _streamed(acc, vn), x_out
 
 
 @njit(cache=True, inline="always")
@@ -260,7 +297,10 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
     if rotation_order >= 2:
         kernel = _rotations_finite if finite else _rotations
     elif pair_symmetric and fpoints.shape[0] == centers.shape[0]:
-        kernel = _pair_tiles
+        none = np.full(0, -1, dtype=np.int64)
+        _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
+                    x_rankine, want_d, finite, tab, ftab, vn, acc, none, none, none, np.empty((0, 0)), s_out, x_out)
+        return
     else:
         kernel = _rows
     kernel(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine, x_rankine,
@@ -344,12 +384,37 @@ def _rotations(k, fpoints, fnormals, centers, normals, areas, radii, corners, qp
                   store_s, tid)
 
 
+@njit(cache=True, inline="always")
+def _copied(group, i, j):
+    """The entry (i, j) is a twin's copy (see :class:`wavebody.bem.twins.Twins`; ``group`` empty: none is)."""
+    return group.shape[0] > 0 and group[i] >= 0 and group[i] == group[j]
+
+
+@njit(cache=True, inline="always")
+def _keep_tile(s_keep, keep_src, keep_row, r0, c0, tile):
+    """Copy the entries of ``tile`` (rows r0 ..., columns c0 ...) that lie in a source block of
+    twins to ``s_keep`` (see :meth:`wavebody.bem.twins.Twins.keep_index`)."""
+    for a in range(tile.shape[0]):
+        src = keep_src[r0 + a]
+        if src < 0:
+            continue
+        row = keep_row[r0 + a]
+        for b in range(tile.shape[1]):
+            if keep_src[c0 + b] == src:
+                s_keep[row, keep_row[c0 + b]] = tile[a, b]
+
+
 @njit(cache=True, parallel=True)
 def _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                s_rankine, x_rankine, want_d, finite, tab, ftab, vn, acc, rotation_order, s_out, x_out):
-    """:func:`_wave_influence` of a pair-symmetric block (identity or mirror)."""
+                s_rankine, x_rankine, want_d, finite, tab, ftab, vn, acc, group, keep_src, keep_row, s_keep, s_out,
+                x_out):
+    """:func:`_wave_influence` of a pair-symmetric block (identity or mirror). With twins
+    (``group`` not empty, :class:`wavebody.bem.twins.Twins`) the copied entries are left out
+    (zero in the tiles' S, their X unset) and, when S is not stored (``keep_src`` not empty), the
+    source blocks' S are kept in ``s_keep``."""
     n = centers.shape[0]
     store_s = vn.shape[1] == 0
+    keeping = keep_src.shape[0] > 0
     # tiles (I, J), I <= J, of TILE x TILE entries: entry (i, j) and its transpose (j, i) are
     # written in the same tile, so both stay in cache (a column of an N x N array is N pages)
     nb = (n + TILE - 1) // TILE
@@ -357,9 +422,17 @@ def _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, q
     t = 0
     for bi in range(nb):
         for bj in range(bi, nb):
+            # a tile wholly inside a twin's block holds copies only: left out of the list (not
+            # skipped in the loop, which would leave the threads given those tiles idle)
+            i_last = min(n, (bi + 1) * TILE) - 1
+            j_last = min(n, (bj + 1) * TILE) - 1
+            g = group[bi * TILE] if group.shape[0] > 0 else -1
+            if g >= 0 and group[i_last] == g and group[bj * TILE] == g and group[j_last] == g:
+                continue
             tiles[t, 0] = bi
             tiles[t, 1] = bj
             t += 1
+    tiles = tiles[:t]
     for t in prange(tiles.shape[0]):
         tid = numba.get_thread_id()
         bi = tiles[t, 0]
@@ -385,13 +458,19 @@ def _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, q
         for i in range(i0, i_end):
             j_start = j0
             if bi == bj:
-                ws, wx = _entry(i, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
-                                qpoints, qweights, want_d, finite, tab, ftab, _real())
-                s_ij[i - i0, i - j0] = (s_rankine[i, i] + ws) * M_INV_4PI
-                x_out[i, i] = (x_rankine[i, i] + wx) * M_INV_4PI
+                if _copied(group, i, i):
+                    s_ij[i - i0, i - j0] = 0.0
+                else:
+                    ws, wx = _entry(i, i, k, fpoints, fnormals, centers, normals, areas, radii, corners,
+                                    qpoints, qweights, want_d, finite, tab, ftab, _real())
+                    s_ij[i - i0, i - j0] = (s_rankine[i, i] + ws) * M_INV_4PI
+                    x_out[i, i] = (x_rankine[i, i] + wx) * M_INV_4PI
                 j_start = i + 1
             nb = np.int64(0)  # not the literal 0: the batched kernel would be compiled for it too
             for j in range(j_start, j_end):
+                if _copied(group, i, j):
+                    _put_tile_pair(i, j, i0, j0, bi == bj, 0.0, 0.0, 0.0, 0.0, x_out, s_ij, s_ji, x_ji_tile)
+                    continue
                 if not finite and _is_centroid_pair(i, j, i, k, fpoints, centers, radii):
                     dx = fpoints[i, 0] - centers[j, 0]
                     dy = fpoints[i, 1] - centers[j, 1]
@@ -419,6 +498,10 @@ def _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, q
                                    x_ji_tile)
         if bi != bj:
             _put_block(x_out, j0, i0, x_ji_tile)
+        if keeping:
+            _keep_tile(s_keep, keep_src, keep_row, i0, j0, s_ij)
+            if bi != bj:
+                _keep_tile(s_keep, keep_src, keep_row, j0, i0, s_ji)
         if store_s:
             _put_block(s_out, i0, j0, s_ij)
             if bi != bj:
