@@ -102,6 +102,24 @@ def solve_limit(prep: Prepared, omega: float) -> FrequencyResult:
                            prepared=prep)
 
 
+def _incident_fields(prep: Prepared, omega: float, k: float, headings: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(phi, dphi/dn) (b, n) of :func:`~wavebody.waves.incident.panel_incident_fields` on the
+    hull's panels; a translated copy of a body (``prep.twins``) takes its source's times the
+    incident wave's phase over the translation, exp(i k (dx cos beta + dy sin beta))."""
+    args, p, twins = prep.problem.arguments, prep.panels, prep.twins
+    if twins is None:
+        return panel_incident_fields(p.qpoints, p.qweights, p.normals, p.areas, omega, k, headings, g=args.g,
+                                     water_depth=args.water_depth)
+    own = twins.own
+    phi, dphi = panel_incident_fields(p.qpoints[own], p.qweights[own], p.normals[own], p.areas[own], omega, k,
+                                      headings, g=args.g, water_depth=args.water_depth)
+
+    def phase(shift):
+        return np.exp(1j * k * (shift[0] * np.cos(headings) + shift[1] * np.sin(headings)))
+
+    return twins.translated_values(phi, phase), twins.translated_values(dphi, phase)
+
+
 class FrequencySystem:
     """The assembled system of one frequency (see the module docstring).
 
@@ -135,8 +153,7 @@ class FrequencySystem:
         self.headings = np.concatenate([args.wave_direction, extra])
         p = prep.panels
         # Neumann data: radiation (n_j) and diffraction (-dphi_I/dn, panel-averaged over the Gauss rule)
-        self.phi_inc, dphi_dn = panel_incident_fields(p.qpoints, p.qweights, p.normals, p.areas, self.omega, self.k,
-                                                      self.headings, g=args.g, water_depth=args.water_depth)
+        self.phi_inc, dphi_dn = _incident_fields(prep, self.omega, self.k, self.headings)
         self.dphi_dn = dphi_dn
         self.rhs = np.concatenate([prep.normals.astype(complex), -dphi_dn.T], axis=1)
         # tolerance per column: the loads' columns, then Newman's extra headings

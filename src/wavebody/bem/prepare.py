@@ -48,6 +48,9 @@ class Prepared:
     size, extent, radius : float
         The hull's largest extent, largest horizontal distance between two points and horizontal
         radius (m, :func:`~wavebody.bem.problem.horizontal_radius`).
+    twins : Twins or None
+        The hull's bodies that are translated copies of another (:mod:`wavebody.bem.twins`):
+        their incident waves and Kochin sums follow from their source's by a phase.
     """
 
     problem: Problem
@@ -61,6 +64,7 @@ class Prepared:
     size: float
     extent: float
     radius: float
+    twins: object = None
     _disk: tuple = (np.zeros(2), 0.0)
     _reduced: PanelArrays | None = None
     _lid_blocks: dict = field(default_factory=dict)
@@ -113,12 +117,12 @@ def prepare(problem: Problem) -> Prepared:
     disk = expansion_disk([mesh.vertices] + ([lid.vertices] if lid is not None else []),
                           center=np.zeros(2) if sym is not None else None)
     reduced = None
+    twins = _twins(p, p, args.modes)
     if sym is not None:
         reduced = PanelArrays.from_mesh(sym.reduced(mesh))
         hull = SymmetricBlock(reduced, reduced, sym, want_d, args.water_depth, keep_parts=limits, plane_waves=disk,
                               twins=lambda field: _twins(field, reduced, args.modes))
     else:
-        twins = _twins(p, p, args.modes)
         hull = Block(p, p, want_d, args.water_depth, keep_parts=limits, pair_symmetric=True, plane_waves=disk,
                      twins=twins)
     t = load_deep_water_table()
@@ -128,7 +132,7 @@ def prepare(problem: Problem) -> Prepared:
         deep_table=(t.meta, t.lut, t.rings, t.coef), placeholder_table=placeholder_finite_depth_table(),
         size=float(np.ptp(mesh.vertices, axis=0).max()),
         extent=float(np.hypot(*np.ptp(mesh.vertices[:, :2], axis=0))),
-        radius=horizontal_radius(mesh, sym),
+        radius=horizontal_radius(mesh, sym), twins=twins,
         _disk=disk, _reduced=reduced)
 
 

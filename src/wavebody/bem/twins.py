@@ -53,6 +53,29 @@ class Twins:
 
     n: int
     copies: tuple[tuple[int, int, int], ...]
+    shifts: tuple[tuple[float, float], ...] = ()
+
+    @property
+    def own(self) -> np.ndarray:
+        """(n_own,) int64: the panels that are not copies, in order."""
+        return np.flatnonzero(self.group < 0)
+
+    def copy_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(ranges, shifts): (c, 3) int64 ``(a0, b0, length)`` and (c, 2) float the horizontal
+        translation (m) of each copy, for the kernels."""
+        ranges = np.array(self.copies, dtype=np.int64).reshape(-1, 3)
+        return ranges, np.array(self.shifts, dtype=float).reshape(-1, 2)
+
+    def translated_values(self, values: np.ndarray, phase) -> np.ndarray:
+        """(..., n) values of every panel from ``values`` (..., n_own) of the panels that are
+        not copies (:attr:`own`): a copy's are its source's times ``phase(shift)`` ((...,) or
+        scalar, the factor a translation by ``shift`` (dx, dy) brings)."""
+        out = np.empty(values.shape[:-1] + (self.n,), dtype=np.result_type(values, complex))
+        own = self.own
+        out[..., own] = values
+        for (a0, b0, length), shift in zip(self.copies, self.shifts):
+            out[..., b0:b0 + length] = out[..., a0:a0 + length] * np.asarray(phase(shift))[..., None]
+        return out
 
     @property
     def group(self) -> np.ndarray:
@@ -110,15 +133,15 @@ def body_ranges(owner: np.ndarray) -> list[tuple[int, int]] | None:
     return [(int(s), int(e - s)) for s, e in zip(starts, ends)]
 
 
-def _translation(field: PanelArrays, src: PanelArrays, a0: int, b0: int, length: int) -> bool:
-    """True when the panels (field rows and source columns) b0 ... b0 + length are those of
-    a0 ... a0 + length moved by one horizontal translation, to rounding."""
+def _translation(field: PanelArrays, src: PanelArrays, a0: int, b0: int, length: int) -> tuple[float, float] | None:
+    """The horizontal translation (dx, dy) (m) that moves the panels (field rows and source
+    columns) a0 ... a0 + length onto b0 ... b0 + length, to rounding; None when there is none."""
     sa, sb = slice(a0, a0 + length), slice(b0, b0 + length)
     shift = src.centers[b0] - src.centers[a0]
     size = float(np.ptp(src.corners[sa].reshape(-1, 3), axis=0).max())
     tol = TWIN_TOLERANCE * max(size, float(np.abs(src.centers[sa]).max()), float(np.abs(src.centers[sb]).max()))
     if abs(shift[2]) > tol:
-        return False
+        return None
     shift[2] = 0.0
 
     def moved(a: np.ndarray, b: np.ndarray) -> bool:
@@ -128,11 +151,12 @@ def _translation(field: PanelArrays, src: PanelArrays, a0: int, b0: int, length:
         return bool(np.all(np.abs(b - a) <= TWIN_TOLERANCE * scale))
 
     area = float(np.abs(src.areas[sa]).max())
-    return (moved(src.centers[sa], src.centers[sb]) and moved(src.corners[sa], src.corners[sb])
-            and moved(src.qpoints[sa], src.qpoints[sb]) and moved(field.centers[sa], field.centers[sb])
-            and same(src.normals[sa], src.normals[sb], 1.0) and same(field.normals[sa], field.normals[sb], 1.0)
-            and same(src.areas[sa], src.areas[sb], area) and same(src.qweights[sa], src.qweights[sb], area)
-            and same(src.radii[sa], src.radii[sb], size))
+    found = (moved(src.centers[sa], src.centers[sb]) and moved(src.corners[sa], src.corners[sb])
+             and moved(src.qpoints[sa], src.qpoints[sb]) and moved(field.centers[sa], field.centers[sb])
+             and same(src.normals[sa], src.normals[sb], 1.0) and same(field.normals[sa], field.normals[sb], 1.0)
+             and same(src.areas[sa], src.areas[sb], area) and same(src.qweights[sa], src.qweights[sb], area)
+             and same(src.radii[sa], src.radii[sb], size))
+    return (float(shift[0]), float(shift[1])) if found else None
 
 
 def find_twins(field: PanelArrays, src: PanelArrays, owner: np.ndarray) -> Twins | None:
@@ -159,15 +183,17 @@ def find_twins(field: PanelArrays, src: PanelArrays, owner: np.ndarray) -> Twins
     if ranges is None or len(ranges) < 2:
         return None
     distinct: list[tuple[int, int]] = []  # the first body of each kind
-    copies = []
+    copies, shifts = [], []
     for start, length in ranges:
         for a0, a_len in distinct:
-            if a_len == length and _translation(field, src, a0, start, length):
+            shift = _translation(field, src, a0, start, length) if a_len == length else None
+            if shift is not None:
                 copies.append((a0, start, length))
+                shifts.append(shift)
                 break
         else:
             distinct.append((start, length))
-    return Twins(src.n, tuple(copies)) if copies else None
+    return Twins(src.n, tuple(copies), tuple(shifts)) if copies else None
 
 
 def twin_pattern(pattern: tuple[np.ndarray, np.ndarray], twins: Twins

@@ -73,7 +73,7 @@ def far_field(result: FrequencyResult, loads: FrequencyLoads) -> FarField:
     p, phi = prep.panels, result.potentials
     dn = np.concatenate([prep.normals, -result.incident_normal_velocity[:nb].T], axis=1)
     h = kochin_functions(theta, k, depth, p.qpoints, p.qweights, p.normals, phi[:, :nd + nb], dn,
-                         rotation_order=order)
+                         rotation_order=order, copies=prep.twins.copy_arrays() if prep.twins is not None else None)
     mu = result.lid_sources
     if mu is not None:  # the far field of the lid: phi = ... - int_L G mu, mu = K psi
         lid = prep.lid_panels

@@ -64,7 +64,7 @@ def _depth_factor(k: float, z: np.ndarray, water_depth: float) -> tuple[np.ndarr
 
 def kochin_functions(theta: np.ndarray, k: float, water_depth: float, qpoints: np.ndarray, qweights: np.ndarray,
                      normals: np.ndarray, phi: np.ndarray, dphi_dn: np.ndarray, *,
-                     rotation_order: int = 0) -> np.ndarray:
+                     rotation_order: int = 0, copies: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """Kochin functions H_m(theta) of panel-constant potentials.
 
     Parameters
@@ -90,6 +90,11 @@ def kochin_functions(theta: np.ndarray, k: float, water_depth: float, qpoints: n
         direction theta are those of the first sector in the direction theta - 2 pi p / n, so
         they are evaluated for the first sector only (n times fewer sines and cosines; any
         other grid falls back to the plain sum).
+    copies : ((c, 3) int, (c, 2) float), optional
+        Ranges of panels ``(a0, b0, length)`` that are the panels a0 ... a0 + length moved by
+        the horizontal translation (dx, dy) (m) (identical bodies,
+        :meth:`wavebody.bem.twins.Twins.copy_arrays`): their plane-wave factors are their
+        source's times exp(-i k (dx cos theta + dy sin theta)), not evaluated again.
 
     Returns
     -------
@@ -110,6 +115,10 @@ def kochin_functions(theta: np.ndarray, k: float, water_depth: float, qpoints: n
     phi = np.ascontiguousarray(phi, dtype=np.complex128)
     dphi_dn = np.ascontiguousarray(dphi_dn, dtype=np.complex128)
     shift = _sector_shift(theta, qweights.shape[0], int(rotation_order))
+    if not shift and copies is not None and len(copies[0]):
+        ranges, moves = (np.ascontiguousarray(a) for a in copies)
+        return _kochin_sum_copies(theta, float(k), qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn,
+                                  ranges.astype(np.int64), moves.astype(float))
     if not shift:
         return _kochin_sum_plain(theta, float(k), qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn)
     ns = qweights.shape[0] // int(rotation_order)
@@ -149,6 +158,46 @@ def _kochin_sum_plain(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, 
             e_sum, de_sum = _panel_factors(j, c, s, k, qpoints, qweights, z_fac, dz_log, normals)
             for col in range(m):
                 acc[col] += dphi_dn[j, col] * e_sum - phi[j, col] * de_sum
+        for col in range(m):
+            out[col, t] = acc[col]
+    return out
+
+
+@njit(cache=True, parallel=True)
+def _kochin_sum_copies(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn, ranges, moves):
+    """:func:`_kochin_sum_plain` with the copied ranges of panels (``ranges`` (c, 3): a0, b0,
+    length; ``moves`` (c, 2): their translations): a copy's factors are its source panel's times
+    the phase of its translation, exp(-i k (dx cos t + dy sin t))."""
+    n_theta = theta.shape[0]
+    n = qweights.shape[0]
+    m = phi.shape[1]
+    nc = ranges.shape[0]
+    copied = np.zeros(n, dtype=np.bool_)
+    for c in range(nc):
+        copied[ranges[c, 1]:ranges[c, 1] + ranges[c, 2]] = True
+    out = np.zeros((m, n_theta), dtype=np.complex128)
+    for t in prange(n_theta):
+        c_t = np.cos(theta[t])
+        s_t = np.sin(theta[t])
+        phase = np.empty(nc, dtype=np.complex128)
+        for c in range(nc):
+            arg = -k * (moves[c, 0] * c_t + moves[c, 1] * s_t)
+            phase[c] = complex(np.cos(arg), np.sin(arg))
+        acc = np.zeros(m, dtype=np.complex128)
+        for j in range(n):
+            if copied[j]:
+                continue
+            e_sum, de_sum = _panel_factors(j, c_t, s_t, k, qpoints, qweights, z_fac, dz_log, normals)
+            for col in range(m):
+                acc[col] += dphi_dn[j, col] * e_sum - phi[j, col] * de_sum
+            for c in range(nc):
+                a0 = ranges[c, 0]
+                if a0 <= j < a0 + ranges[c, 2]:
+                    jj = ranges[c, 1] + j - a0
+                    e_c = e_sum * phase[c]
+                    de_c = de_sum * phase[c]
+                    for col in range(m):
+                        acc[col] += dphi_dn[jj, col] * e_c - phi[jj, col] * de_c
         for col in range(m):
             out[col, t] = acc[col]
     return out
