@@ -138,11 +138,11 @@ class Block:
                                 s.qweights, self.s_rankine, self.x_rankine, self.want_d, self.finite, tab, ftab,
                                 self.pair_symmetric, vn, self.rotation_order, self.twins)
         (p_s, q_s, c_s), (p_x, q_x, c_x) = self.imaginary_factors(k, tab, ftab)
-        x = SplitMatrix(x_re, p_x, q_x, c_x)
+        x = SplitMatrix(x_re, p_x, q_x, c_x, twins=self.twins)
         if vn is not None:
             sv = s_re + 1j * (p_s @ (q_s.T @ vn) + c_s @ vn)  # s_re: (Re S) @ vn
         else:
-            sv = SplitMatrix(s_re, p_s, q_s, c_s)
+            sv = SplitMatrix(s_re, p_s, q_s, c_s, twins=self.twins)
         if split:
             return sv, x
         x_re = s_re = None

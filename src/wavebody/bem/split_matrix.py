@@ -38,12 +38,15 @@ class SplitMatrix:
     sparse : (m, n) scipy.sparse matrix, float, optional
         A sparse part of the imaginary part (the pairs integrated by a finer rule than their
         column's, :func:`wavebody.bem.near_imaginary.near_imaginary`).
+    twins : Twins, optional
+        Square blocks of A equal to other blocks (identical bodies, :mod:`wavebody.bem.twins`):
+        the dense imaginary part copies them rather than forming them.
     """
 
     ndim = 2
     dtype = np.dtype(np.complex128)
 
-    def __init__(self, real: np.ndarray, rows: np.ndarray, cols: np.ndarray, sparse=None):
+    def __init__(self, real: np.ndarray, rows: np.ndarray, cols: np.ndarray, sparse=None, twins=None):
         real = np.asarray(real, dtype=np.float64)
         if (real.ndim != 2 or rows.shape != (real.shape[0], rows.shape[1])
                 or cols.shape != (real.shape[1], rows.shape[1])):
@@ -55,6 +58,7 @@ class SplitMatrix:
         self.rows = np.asarray(rows, dtype=np.float64)
         self.cols = np.asarray(cols, dtype=np.float64)
         self.sparse = None if sparse is None else sparse.tocsr()
+        self.twins = twins if twins is not None and real.shape == (twins.n, twins.n) else None
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -62,11 +66,26 @@ class SplitMatrix:
 
     def imag(self) -> np.ndarray:
         """The imaginary part, dense (m, n)."""
-        out = self.rows @ self.cols.T
+        out = self.rows @ self.cols.T if self.twins is None else self._low_rank_twins()
         if self.sparse is not None:
             coo = self.sparse.tocoo()
             np.add.at(out, (coo.row, coo.col), coo.data)
         return out
+
+    def _low_rank_twins(self) -> np.ndarray:
+        """rows @ cols.T, the twins' blocks copied: each band of rows formed without the columns
+        of the copied block it holds."""
+        n = self.shape[0]
+        out = np.empty(self.shape)
+        starts = sorted({0, n} | {b0 for _, b0, _ in self.twins.copies} | {b0 + m for _, b0, m in self.twins.copies})
+        copied = {b0: m for _, b0, m in self.twins.copies}
+        for r0, r1 in zip(starts[:-1], starts[1:]):
+            if r0 in copied:  # the copy's rows: the columns left and right of its block
+                np.matmul(self.rows[r0:r1], self.cols[:r0].T, out=out[r0:r1, :r0])
+                np.matmul(self.rows[r0:r1], self.cols[r1:].T, out=out[r0:r1, r1:])
+            else:
+                np.matmul(self.rows[r0:r1], self.cols.T, out=out[r0:r1])
+        return self.twins.fill(out)
 
     def dense(self, shift: float = 0.0) -> np.ndarray:
         """The complex (m, n) array (plus ``shift`` on the diagonal)."""

@@ -202,7 +202,7 @@ def _with_twins(twins, k, fpoints, fnormals, centers, normals, areas, radii, cor
         s_keep = np.empty((size, size))
     _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
                       x_rankine, want_d, finite, tab, ftab, vn_parts, acc, group, keep_src, keep_row, s_keep, s_out,
-                      x_out)
+                      x_out, numba.get_num_threads())
     twins.fill(x_out)
     if store_s:
         return twins.fill(s_out), x_out
@@ -299,7 +299,8 @@ def _wave_influence(k, fpoints, fnormals, centers, normals, areas, radii, corner
     elif pair_symmetric and fpoints.shape[0] == centers.shape[0]:
         none = np.full(0, -1, dtype=np.int64)
         _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
-                    x_rankine, want_d, finite, tab, ftab, vn, acc, none, none, none, np.empty((0, 0)), s_out, x_out)
+                    x_rankine, want_d, finite, tab, ftab, vn, acc, none, none, none, np.empty((0, 0)), s_out, x_out,
+                    numba.get_num_threads())
         return
     else:
         kernel = _rows
@@ -404,14 +405,29 @@ def _keep_tile(s_keep, keep_src, keep_row, r0, c0, tile):
                 s_keep[row, keep_row[c0 + b]] = tile[a, b]
 
 
+@njit(cache=True)
+def _interleaved(tiles, threads):
+    """``tiles`` reordered as every ``threads``-th one from the first, then from the second...:
+    prange hands each thread one contiguous share of the list, and without a twin's tiles the
+    costly ones (near the diagonal of the bodies left) crowd into the first share."""
+    out = np.empty_like(tiles)
+    q = 0
+    for start in range(threads):
+        for t in range(start, tiles.shape[0], threads):
+            out[q, 0] = tiles[t, 0]
+            out[q, 1] = tiles[t, 1]
+            q += 1
+    return out
+
+
 @njit(cache=True, parallel=True)
 def _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
                 s_rankine, x_rankine, want_d, finite, tab, ftab, vn, acc, group, keep_src, keep_row, s_keep, s_out,
-                x_out):
+                x_out, threads):
     """:func:`_wave_influence` of a pair-symmetric block (identity or mirror). With twins
     (``group`` not empty, :class:`wavebody.bem.twins.Twins`) the copied entries are left out
     (zero in the tiles' S, their X unset) and, when S is not stored (``keep_src`` not empty), the
-    source blocks' S are kept in ``s_keep``."""
+    source blocks' S are kept in ``s_keep``; ``threads``: numba's thread count (the share each takes)."""
     n = centers.shape[0]
     store_s = vn.shape[1] == 0
     keeping = keep_src.shape[0] > 0
@@ -433,6 +449,8 @@ def _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, q
             tiles[t, 1] = bj
             t += 1
     tiles = tiles[:t]
+    if group.shape[0] > 0:
+        tiles = _interleaved(tiles, threads)
     for t in prange(tiles.shape[0]):
         tid = numba.get_thread_id()
         bi = tiles[t, 0]
