@@ -151,7 +151,6 @@ class FrequencySystem:
         extra = extra[: extra.size // order]
         self.n_user = args.wave_direction.size
         self.headings = np.concatenate([args.wave_direction, extra])
-        p = prep.panels
         # Neumann data: radiation (n_j) and diffraction (-dphi_I/dn, panel-averaged over the Gauss rule)
         self.phi_inc, dphi_dn = _incident_fields(prep, self.omega, self.k, self.headings)
         self.dphi_dn = dphi_dn

@@ -9,9 +9,8 @@ frequency needs them, the lid's blocks. Every frequency of the sweep then starts
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import logging
+from dataclasses import dataclass, field
 
 import numpy as np
 

@@ -201,8 +201,8 @@ def _with_twins(twins, k, fpoints, fnormals, centers, normals, areas, radii, cor
         keep_src, keep_row, size = twins.keep_index()
         s_keep = np.empty((size, size))
     _pair_tiles(k, fpoints, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, s_rankine,
-                      x_rankine, want_d, finite, tab, ftab, vn_parts, acc, group, keep_src, keep_row, s_keep, s_out,
-                      x_out, numba.get_num_threads())
+                x_rankine, want_d, finite, tab, ftab, vn_parts, acc, group, keep_src, keep_row, s_keep, s_out, x_out,
+                numba.get_num_threads())
     twins.fill(x_out)
     if store_s:
         return twins.fill(s_out), x_out

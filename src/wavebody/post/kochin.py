@@ -40,6 +40,12 @@ _install_kernel_cache()  # before the kernels below are decorated: their cache d
 
 __all__ = ["kochin_functions", "far_field_damping", "kochin_angles", "newman_damping", "uniform_angles"]
 
+#: The Kochin sums run on numba's threads from this much work up (panels x directions x
+#: (quadrature points + columns)); below, on one: a sum of a few milliseconds right after an LU,
+#: next to OpenBLAS's spinning threads, took 4 - 10 times as long on two threads as on one
+#: (two cylinders of 500 panels, 76 directions, 13 columns: 12 - 46 ms against 2.4 - 5.6 ms).
+PARALLEL_SUM_MIN = 2_000_000
+
 
 def _sector_shift(theta: np.ndarray, n_panels: int, rotation_order: int) -> int:
     """Directions per sector (theta[t + shift] = theta[t] + 2 pi / order) if ``theta`` is the
@@ -115,12 +121,17 @@ def kochin_functions(theta: np.ndarray, k: float, water_depth: float, qpoints: n
     phi = np.ascontiguousarray(phi, dtype=np.complex128)
     dphi_dn = np.ascontiguousarray(dphi_dn, dtype=np.complex128)
     shift = _sector_shift(theta, qweights.shape[0], int(rotation_order))
-    if not shift and copies is not None and len(copies[0]):
-        ranges, moves = (np.ascontiguousarray(a) for a in copies)
-        return _kochin_sum_copies(theta, float(k), qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn,
-                                  ranges.astype(np.int64), moves.astype(float))
     if not shift:
-        return _kochin_sum_plain(theta, float(k), qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn)
+        n = qweights.shape[0]
+        ranges, moves = copies if copies is not None else (np.zeros((0, 3)), np.zeros((0, 2)))
+        ranges = np.ascontiguousarray(ranges, dtype=np.int64).reshape(-1, 3)
+        moves = np.ascontiguousarray(moves, dtype=float).reshape(-1, 2)
+        copied = np.zeros(n, dtype=np.bool_)
+        for _, b0, length in ranges:
+            copied[b0:b0 + length] = True
+        work = (n - int(copied.sum())) * theta.size * (nq + phi.shape[1] * (1 + ranges.shape[0]))
+        sums = _kochin_sums if work >= PARALLEL_SUM_MIN else _kochin_sums_serial
+        return sums(theta, float(k), qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn, copied, ranges, moves)
     ns = qweights.shape[0] // int(rotation_order)
     # the plane-wave factors of the first sector, in every direction (n_theta x n / order)
     e, de = _plane_wave_factors(theta, float(k), qpoints[:ns], qweights[:ns], z_fac[:ns], dz_log[:ns], normals[:ns])
@@ -142,64 +153,59 @@ def _panel_factors(j, c, s, k, qpoints, qweights, z_fac, dz_log, normals):
     return e_sum, de_sum
 
 
-@njit(cache=True, parallel=True)
-def _kochin_sum_plain(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn):
-    """sum over panels j and their quadrature points q of
-    w Z(z) e^{-i k (x cos t + y sin t)} [dphi_dn_j - phi_j (-i k (n_x cos t + n_y sin t) + n_z Z'/Z)]."""
-    n_theta = theta.shape[0]
-    n = qweights.shape[0]
+@njit(cache=True, inline="always")
+def _direction_sum(t, theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn, copied, ranges, moves, out):
+    """out[:, t] = sum over panels j and their quadrature points q of
+    w Z(z) e^{-i k (x cos t + y sin t)} [dphi_dn_j - phi_j (-i k (n_x cos t + n_y sin t) + n_z Z'/Z)].
+
+    The panels of the ranges ``ranges`` (c, 3): (a0, b0, length), marked ``copied``, are those
+    of a0 ... a0 + length moved by ``moves`` (c, 2) (dx, dy): their factors are their source
+    panel's times the phase of the translation, exp(-i k (dx cos t + dy sin t))."""
+    c_t = np.cos(theta[t])
+    s_t = np.sin(theta[t])
     m = phi.shape[1]
-    out = np.zeros((m, n_theta), dtype=np.complex128)
-    for t in prange(n_theta):
-        c = np.cos(theta[t])
-        s = np.sin(theta[t])
-        acc = np.zeros(m, dtype=np.complex128)
-        for j in range(n):
-            e_sum, de_sum = _panel_factors(j, c, s, k, qpoints, qweights, z_fac, dz_log, normals)
-            for col in range(m):
-                acc[col] += dphi_dn[j, col] * e_sum - phi[j, col] * de_sum
+    nc = ranges.shape[0]
+    phase = np.empty(nc, dtype=np.complex128)
+    for c in range(nc):
+        arg = -k * (moves[c, 0] * c_t + moves[c, 1] * s_t)
+        phase[c] = complex(np.cos(arg), np.sin(arg))
+    acc = np.zeros(m, dtype=np.complex128)
+    for j in range(qweights.shape[0]):
+        if copied[j]:
+            continue
+        e_sum, de_sum = _panel_factors(j, c_t, s_t, k, qpoints, qweights, z_fac, dz_log, normals)
         for col in range(m):
-            out[col, t] = acc[col]
+            acc[col] += dphi_dn[j, col] * e_sum - phi[j, col] * de_sum
+        for c in range(nc):
+            a0 = ranges[c, 0]
+            if a0 <= j < a0 + ranges[c, 2]:
+                jj = ranges[c, 1] + j - a0
+                e_c = e_sum * phase[c]
+                de_c = de_sum * phase[c]
+                for col in range(m):
+                    acc[col] += dphi_dn[jj, col] * e_c - phi[jj, col] * de_c
+    for col in range(m):
+        out[col, t] = acc[col]
+
+
+@njit(cache=True, parallel=True)
+def _kochin_sums(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn, copied, ranges, moves):
+    """(m, n_theta) complex: :func:`_direction_sum` of every direction, the directions shared
+    out over numba's threads."""
+    out = np.zeros((phi.shape[1], theta.shape[0]), dtype=np.complex128)
+    for t in prange(theta.shape[0]):
+        _direction_sum(t, theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn, copied, ranges, moves,
+                       out)
     return out
 
 
-@njit(cache=True, parallel=True)
-def _kochin_sum_copies(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn, ranges, moves):
-    """:func:`_kochin_sum_plain` with the copied ranges of panels (``ranges`` (c, 3): a0, b0,
-    length; ``moves`` (c, 2): their translations): a copy's factors are its source panel's times
-    the phase of its translation, exp(-i k (dx cos t + dy sin t))."""
-    n_theta = theta.shape[0]
-    n = qweights.shape[0]
-    m = phi.shape[1]
-    nc = ranges.shape[0]
-    copied = np.zeros(n, dtype=np.bool_)
-    for c in range(nc):
-        copied[ranges[c, 1]:ranges[c, 1] + ranges[c, 2]] = True
-    out = np.zeros((m, n_theta), dtype=np.complex128)
-    for t in prange(n_theta):
-        c_t = np.cos(theta[t])
-        s_t = np.sin(theta[t])
-        phase = np.empty(nc, dtype=np.complex128)
-        for c in range(nc):
-            arg = -k * (moves[c, 0] * c_t + moves[c, 1] * s_t)
-            phase[c] = complex(np.cos(arg), np.sin(arg))
-        acc = np.zeros(m, dtype=np.complex128)
-        for j in range(n):
-            if copied[j]:
-                continue
-            e_sum, de_sum = _panel_factors(j, c_t, s_t, k, qpoints, qweights, z_fac, dz_log, normals)
-            for col in range(m):
-                acc[col] += dphi_dn[j, col] * e_sum - phi[j, col] * de_sum
-            for c in range(nc):
-                a0 = ranges[c, 0]
-                if a0 <= j < a0 + ranges[c, 2]:
-                    jj = ranges[c, 1] + j - a0
-                    e_c = e_sum * phase[c]
-                    de_c = de_sum * phase[c]
-                    for col in range(m):
-                        acc[col] += dphi_dn[jj, col] * e_c - phi[jj, col] * de_c
-        for col in range(m):
-            out[col, t] = acc[col]
+@njit(cache=True)
+def _kochin_sums_serial(theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn, copied, ranges, moves):
+    """:func:`_kochin_sums` on the calling thread (see :data:`PARALLEL_SUM_MIN`)."""
+    out = np.zeros((phi.shape[1], theta.shape[0]), dtype=np.complex128)
+    for t in range(theta.shape[0]):
+        _direction_sum(t, theta, k, qpoints, qweights, z_fac, dz_log, normals, phi, dphi_dn, copied, ranges, moves,
+                       out)
     return out
 
 
