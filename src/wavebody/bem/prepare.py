@@ -17,6 +17,7 @@ import numpy as np
 from wavebody.bem.assembly import Block, SymmetricBlock, expansion_disk
 from wavebody.bem.panels import PanelArrays, generalized_normals
 from wavebody.bem.problem import Problem, horizontal_radius
+from wavebody.bem.twins import Twins, find_twins
 
 __all__ = ["Prepared", "prepare"]
 
@@ -63,7 +64,7 @@ class Prepared:
     size: float
     extent: float
     radius: float
-    twins: object = None
+    twins: Twins | None = None
     _disk: tuple = (np.zeros(2), 0.0)
     _reduced: PanelArrays | None = None
     _lid_blocks: dict = field(default_factory=dict)
@@ -135,12 +136,10 @@ def prepare(problem: Problem) -> Prepared:
         _disk=disk, _reduced=reduced)
 
 
-def _twins(field: PanelArrays, src: PanelArrays, modes):
+def _twins(field: PanelArrays, src: PanelArrays, modes) -> Twins | None:
     """The identical bodies of a several-body hull (:func:`wavebody.bem.twins.find_twins`), or None."""
     if modes is None or not modes.several:
         return None
-    from wavebody.bem.twins import find_twins
-
     twins = find_twins(field, src, modes.owner(src.centers))
     if twins is not None:
         log.debug("identical bodies: panels %s share their self-influence", twins.copies)
