@@ -9,6 +9,7 @@ frequency needs them, the lid's blocks. Every frequency of the sweep then starts
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -16,8 +17,11 @@ import numpy as np
 from wavebody.bem.assembly import Block, SymmetricBlock, expansion_disk
 from wavebody.bem.panels import PanelArrays, generalized_normals
 from wavebody.bem.problem import Problem, horizontal_radius
+from wavebody.bem.twins import Twins, find_twins
 
 __all__ = ["Prepared", "prepare"]
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -44,6 +48,9 @@ class Prepared:
     size, extent, radius : float
         The hull's largest extent, largest horizontal distance between two points and horizontal
         radius (m, :func:`~wavebody.bem.problem.horizontal_radius`).
+    twins : Twins or None
+        The hull's bodies that are translated copies of another (:mod:`wavebody.bem.twins`):
+        their incident waves and Kochin sums follow from their source's by a phase.
     """
 
     problem: Problem
@@ -57,6 +64,7 @@ class Prepared:
     size: float
     extent: float
     radius: float
+    twins: Twins | None = None
     _disk: tuple = (np.zeros(2), 0.0)
     _reduced: PanelArrays | None = None
     _lid_blocks: dict = field(default_factory=dict)
@@ -109,11 +117,14 @@ def prepare(problem: Problem) -> Prepared:
     disk = expansion_disk([mesh.vertices] + ([lid.vertices] if lid is not None else []),
                           center=np.zeros(2) if sym is not None else None)
     reduced = None
+    twins = _twins(p, p, args.modes)
     if sym is not None:
         reduced = PanelArrays.from_mesh(sym.reduced(mesh))
-        hull = SymmetricBlock(reduced, reduced, sym, want_d, args.water_depth, keep_parts=limits, plane_waves=disk)
+        hull = SymmetricBlock(reduced, reduced, sym, want_d, args.water_depth, keep_parts=limits, plane_waves=disk,
+                              twins=lambda field: _twins(field, reduced, args.modes))
     else:
-        hull = Block(p, p, want_d, args.water_depth, keep_parts=limits, pair_symmetric=True, plane_waves=disk)
+        hull = Block(p, p, want_d, args.water_depth, keep_parts=limits, pair_symmetric=True, plane_waves=disk,
+                     twins=twins)
     t = load_deep_water_table()
     return Prepared(
         problem=problem, panels=p, normals=nrm, weighted=nrm * p.areas[:, None], hull=hull,
@@ -121,5 +132,15 @@ def prepare(problem: Problem) -> Prepared:
         deep_table=(t.meta, t.lut, t.rings, t.coef), placeholder_table=placeholder_finite_depth_table(),
         size=float(np.ptp(mesh.vertices, axis=0).max()),
         extent=float(np.hypot(*np.ptp(mesh.vertices[:, :2], axis=0))),
-        radius=horizontal_radius(mesh, sym),
+        radius=horizontal_radius(mesh, sym), twins=twins,
         _disk=disk, _reduced=reduced)
+
+
+def _twins(field: PanelArrays, src: PanelArrays, modes) -> Twins | None:
+    """The identical bodies of a several-body hull (:func:`wavebody.bem.twins.find_twins`), or None."""
+    if modes is None or not modes.several:
+        return None
+    twins = find_twins(field, src, modes.owner(src.centers))
+    if twins is not None:
+        log.debug("identical bodies: panels %s share their self-influence", twins.copies)
+    return twins
