@@ -126,8 +126,10 @@ def matmul_by_rows(left: np.ndarray, right: np.ndarray, workers: int) -> np.ndar
     return out
 
 
-#: "auto" uses GMRES from this many unknowns up (below, the LU is as fast and exact).
-ITERATIVE_MIN_UNKNOWNS = 1500
+#: "auto" uses GMRES from this many unknowns up: with the block GMRES and its cluster
+#: preconditioner it beats the LU from a few hundred unknowns (docs/performance.md); the small
+#: systems of a symmetric solve are solved together by the stacked LU, which stays faster.
+ITERATIVE_MIN_UNKNOWNS = 600
 #: Relative residual at which a GMRES column stops by default: far below the discretisation error.
 DEFAULT_RTOL = 1e-9
 #: GMRES iterations before a column is handed to the LU (the systems converge in 10 to 25).
