@@ -53,6 +53,7 @@ ACA_MAX_RANK = 48
 #: Points far from the whole hull go through its skeleton panels (:func:`_skeleton_sums`) when
 #: there are at least this many; the skeleton is found on a sample of them, to this tolerance.
 SKELETON_MIN_POINTS = 600
+SKELETON_DISTANCE = 0.5
 SKELETON_SAMPLE = 160
 SKELETON_TOLERANCE = 1e-6
 
@@ -164,11 +165,12 @@ def _shares(blocks: ClusterPairs, workers: int, far: bool) -> np.ndarray:
 
 
 def _remote(points: np.ndarray, panels: PanelArrays) -> np.ndarray:
-    """The points at least :data:`ADMISSIBLE` times the hull's bounding-box diagonal from its box."""
+    """The points at least :data:`SKELETON_DISTANCE` times the hull's bounding-box diagonal from
+    its box."""
     corners = panels.corners.reshape(-1, 3)
     lo, hi = corners.min(axis=0), corners.max(axis=0)
     gap = np.maximum(0.0, np.maximum(lo - points, points - hi))
-    return np.linalg.norm(gap, axis=1) >= ADMISSIBLE * float(np.linalg.norm(hi - lo))
+    return np.linalg.norm(gap, axis=1) >= SKELETON_DISTANCE * float(np.linalg.norm(hi - lo))
 
 
 def _skeleton_sums(k: float, points: np.ndarray, remote: np.ndarray, geometry: tuple, src: np.ndarray,
@@ -187,11 +189,18 @@ def _skeleton_sums(k: float, points: np.ndarray, remote: np.ndarray, geometry: t
     centers = geometry[0]
     n = centers.shape[0]
     rng = np.random.default_rng(12345)
-    sample = rng.choice(remote, size=min(remote.size, SKELETON_SAMPLE), replace=False)
-    check = rng.choice(np.setdiff1d(remote, sample), size=min(remote.size - sample.size, 24), replace=False)
+    # half the sample the remote points nearest the hull (where the rank is decided), half at random
+    corners = geometry[4].reshape(-1, 3)
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
+    gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo - points[remote], points[remote] - hi)), axis=1)
+    size = min(remote.size, SKELETON_SAMPLE)
+    nearest = remote[np.argsort(gap, kind="stable")[: size // 2]]
+    sample = np.concatenate([nearest, rng.choice(np.setdiff1d(remote, nearest), size=size - nearest.size,
+                                                 replace=False)])
+    spare = np.setdiff1d(remote, sample)
+    check = rng.choice(spare, size=min(spare.size, 24), replace=False)
     rows = np.empty((2 * sample.size, n))
     _dense(k, points, np.zeros_like(points), *geometry, sample, rows)
-    corners = geometry[4].reshape(-1, 3)
     scale = float(np.linalg.norm(np.ptp(corners, axis=0)))  # the D rows weigh as the S rows
     rows[sample.size:] *= scale
     # one BLAS thread: beside numba's threads (spinning after their loops) more only contend
