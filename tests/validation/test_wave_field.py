@@ -121,3 +121,19 @@ def test_points_just_off_the_hull_see_the_panel_beside_them(hemisphere_solution)
     for j in range(2):
         error = np.abs(fp.radiation[j] - result.potentials[pick, j]).max() / scale[j]
         assert error < 0.01, f"DOF {j}: the field beside the hull differs from the panels by {100 * error:.2f} %"
+
+
+def test_the_lid_source_layer_is_in_the_field_near_an_irregular_frequency():
+    # a floating column at its first irregular frequency, solved with the lid (the extended integral
+    # equation): the field beside the hull is still the panels' potential
+    hull = vertical_cylinder(1.0, draft=1.0, panels=600)
+    [(_, raw, result)] = frequency_results(hull, omega=[4.88], dofs=["Heave"], g=G, rho=RHO)
+    assert result.lid_used
+    panels = result.prepared.panels
+    pick = np.flatnonzero((panels.centers[:, 2] < -0.2) & (np.abs(panels.normals[:, 2]) < 0.1))[::7]
+    off = panels.centers[pick] + 0.02 * panels.radii[pick, None] * panels.normals[pick]
+    fp = field_potentials(result, off)
+    phi = np.concatenate([result.potentials[pick, :1].T, result.potentials[pick, 1:2].T])
+    got = np.concatenate([fp.radiation, fp.diffraction])
+    error = np.abs(got - phi).max() / np.abs(phi).max()
+    assert error < 0.01, f"beside the hull the field differs from the panels by {100 * error:.2f} %"
