@@ -123,7 +123,7 @@ def test_points_just_off_the_hull_see_the_panel_beside_them(hemisphere_solution)
         assert error < 0.01, f"DOF {j}: the field beside the hull differs from the panels by {100 * error:.2f} %"
 
 
-def test_the_lid_source_layer_is_in_the_field_near_an_irregular_frequency():
+def test_field_beside_the_hull_at_an_irregular_frequency_solved_with_the_lid():
     # a floating column at its first irregular frequency, solved with the lid (the extended integral
     # equation): the field beside the hull is still the panels' potential
     hull = vertical_cylinder(1.0, draft=1.0, panels=600)
