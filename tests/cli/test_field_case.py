@@ -51,7 +51,7 @@ velocity = true
 
 [output]
 plots = true
-hull_pressure = ["vtu", "netcdf"]
+hull_pressure = ["vtu", "vtu_time", "netcdf"]
 """
     done = _run(_case(tmp_path, text), tmp_path / "out")
     assert done.returncode == 0, done.stderr
@@ -86,6 +86,16 @@ hull_pressure = ["vtu", "netcdf"]
     re = np.concatenate(grid.cell_data["pressure_beta0_re"])
     np.testing.assert_allclose(re, ds.panel_pressure.values[1, 0, order].real, rtol=1e-6,
                                atol=1e-6 * np.abs(ds.panel_pressure.values).max())
+    # one period of the total pressure at each frequency, for ParaView's time slider
+    series = sorted(folder.glob("hull_pressure_time_001_*.vtu"))
+    assert len(series) == 24 and (folder / "hull_pressure_time_001.pvd").exists()
+    step = meshio.read(series[6])  # t = T / 4: Re[p exp(-i pi / 2)] = Im p
+    np.testing.assert_allclose(np.concatenate(step.cell_data["pressure_beta0"]),
+                               ds.panel_pressure.values[1, 0, order].imag, rtol=1e-6,
+                               atol=1e-6 * np.abs(ds.panel_pressure.values).max())
+    assert np.all(ds.runup_max.values >= np.abs(ds.runup.values).max(axis=1) - 1e-12)
+    np.testing.assert_allclose(ds.field_potential.values * 1j * ds.omega.values[:, None, None] * 1025.0,
+                               ds.field_pressure.values, rtol=1e-12)
     plots = tmp_path / "out" / "plots"
     for name in ("free_surface_000.png", "free_surface_001.png", "runup_001.png", "free_surface.gif"):
         assert (plots / name).stat().st_size > 1000, name

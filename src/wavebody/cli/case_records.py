@@ -190,8 +190,9 @@ class Output:
     plots : bool
         Whether to draw plots.
     hull_pressure : tuple of str
-        Where the hull's panel pressures go: among ``"vtu"`` (ParaView files) and ``"netcdf"``
-        (the results file); empty: not computed.
+        Where the hull's panel pressures go: among ``"vtu"`` (ParaView files, one per
+        frequency), ``"vtu_time"`` (a time series over one period of each frequency) and
+        ``"netcdf"`` (the results file); empty: not computed.
     """
 
     directory: Path = Path("results")

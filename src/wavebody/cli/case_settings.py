@@ -17,7 +17,7 @@ from wavebody.options import SolverOptions  # the one record of the solver optio
 _FORMULATIONS = ("direct", "source")
 _LINEAR_SOLVERS = ("auto", "lu", "gmres")
 _FORMATS = ("netcdf", "wamit", "csv")
-_HULL_PRESSURE = ("vtu", "netcdf")
+_HULL_PRESSURE = ("vtu", "vtu_time", "netcdf")
 _PLANES = ("xz", "yz")
 _ROTATION = "rotation"
 
@@ -99,6 +99,7 @@ def _output(source: str, table: Mapping[str, Any], base_dir: Path) -> Output:
         items = [value] if isinstance(value, str) else value
         if not isinstance(items, list) or not items or not all(v in _HULL_PRESSURE for v in items):
             raise ctx.bad("hull_pressure", value, f"must be one of {', '.join(map(repr, _HULL_PRESSURE))} or a list "
-                          "of them (VTU files for ParaView, the results file)")
+                          "of them (VTU files for ParaView per frequency, or over one period of each; the results "
+                          "file)")
         hull_pressure = tuple(v for v in _HULL_PRESSURE if v in items)
     return Output(directory=directory, formats=formats, plots=plots, hull_pressure=hull_pressure)

@@ -27,11 +27,12 @@ def panel_mesh(ds) -> Mesh:
     return Mesh(vertices, faces.reshape(-1, 4), name="hull")
 
 
-def hull_pressure_files(ds, folder: Path) -> list[Path]:
-    """The panel pressures, one ``.vtu`` per frequency and a ``.pvd`` collection, in ``folder``:
-    the total pressure and the fixed body's (incident and diffracted waves) per heading, the
-    radiation pressure per DOF (per unit velocity)."""
-    from wavebody.io.results.vtu import write_hull_pressure
+def hull_pressure_files(ds, folder: Path, kinds: tuple[str, ...] = ("vtu",)) -> list[Path]:
+    """The panel pressures in ``folder``: with ``"vtu"`` one ``.vtu`` per frequency and a ``.pvd``
+    collection (the total pressure and the fixed body's, incident and diffracted waves, per
+    heading; the radiation pressure per DOF, per unit velocity); with ``"vtu_time"`` the
+    instantaneous total pressures over one period of each frequency (24 steps, a ``.pvd`` each)."""
+    from wavebody.io.results.vtu import write_hull_pressure, write_hull_pressure_time_series
 
     mesh = panel_mesh(ds)
     pressures = {}
@@ -43,7 +44,16 @@ def hull_pressure_files(ds, folder: Path) -> list[Path]:
         pressures[f"pressure_radiation_{dof}"] = ds["panel_pressure_radiation"].values[:, j]
     regular = np.isfinite(ds["omega"].values) & (ds["omega"].values > 0)
     keep = {name: np.where(regular[:, None], np.nan_to_num(v), 0.0) for name, v in pressures.items()}
-    return write_hull_pressure(folder, mesh, keep, ds["omega"].values, point_data=True)
+    written: list[Path] = []
+    if "vtu" in kinds:
+        written += write_hull_pressure(folder, mesh, keep, ds["omega"].values, point_data=True)
+    if "vtu_time" in kinds:
+        totals = {name: v for name, v in keep.items() if not name.startswith(("pressure_diffraction",
+                                                                              "pressure_radiation"))}
+        for i in np.flatnonzero(regular):
+            written += write_hull_pressure_time_series(folder, mesh, totals, ds["omega"].values, index=int(i),
+                                                       stem=f"hull_pressure_time_{i:03d}", point_data=True)
+    return written
 
 
 def _picture_frequencies(ds) -> list[int]:

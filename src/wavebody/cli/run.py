@@ -252,8 +252,8 @@ def _write_outputs(ds, mesh: Mesh, case: Case, directory: Path, results_name: st
     path = write_results(directory / results_name, kept)
     written = [path]
     notes: list[str] = []
-    if "vtu" in pressures and "panel_pressure" in ds:
-        written += hull_pressure_files(ds, directory / f"{stem}_hull_pressure")
+    if ("vtu" in pressures or "vtu_time" in pressures) and "panel_pressure" in ds:
+        written += hull_pressure_files(ds, directory / f"{stem}_hull_pressure", pressures)
     if "csv" in case.output.formats:
         from wavebody.io.results.csv_tables import write_dimensionless_csv
 

@@ -173,6 +173,16 @@ SCHEMA: tuple[SchemaEntry, ...] = (
                 "variable", "complex", required=False),
     SchemaEntry("field_velocity", _FIELD + _XYZ, "m/s/m", "Fluid velocity of the total wave per metre of wave "
                 "amplitude", "variable", "complex", required=False),
+    SchemaEntry("field_potential", _FIELD, "m^2/s/m", "Velocity potential of the total wave per metre of wave "
+                "amplitude", "variable", "complex", required=False),
+    SchemaEntry("field_potential_incident", _FIELD, "m^2/s/m", "Velocity potential of the incident wave per metre "
+                "of amplitude", "variable", "complex", required=False),
+    SchemaEntry("field_potential_diffraction", _FIELD, "m^2/s/m", "Diffraction potential (the fixed body's "
+                "scattered wave) per metre of wave amplitude", "variable", "complex", required=False),
+    SchemaEntry("field_potential_radiation", ("omega", "radiating_dof", "field_point"), "m^2/s per m/s or rad/s",
+                "Radiation potential per unit velocity of the DOF", "variable", "complex", required=False),
+    SchemaEntry("runup_max", ("omega", "waterline_point"), "m/m", "Largest run-up amplitude over the headings, per "
+                "metre of wave amplitude", "variable", "float", required=False),
     SchemaEntry("waterline_x", ("waterline_point",), "m", "x of the waterline point", "coordinate", "float",
                 required=False),
     SchemaEntry("waterline_y", ("waterline_point",), "m", "y of the waterline point", "coordinate", "float",

@@ -59,9 +59,13 @@ def field_totals(raw: RawResults, rao: np.ndarray | None = None,
     dict
         ``field_x``, ``field_y``, ``field_z`` (field_point); ``free_surface_elevation``,
         ``incident_elevation``, ``field_pressure`` (omega, wave_direction, field_point), complex;
-        ``field_velocity`` (omega, wave_direction, field_point, space_coordinate);
-        ``field_point_inside`` (field_point); ``waterline_x``, ``waterline_y`` and ``runup``
-        (omega, wave_direction, waterline_point); ``panel_pressure``,
+        ``field_velocity`` (omega, wave_direction, field_point, space_coordinate); the
+        potentials ``field_potential`` (the total), ``field_potential_incident``,
+        ``field_potential_diffraction`` and ``field_potential_radiation`` (omega, radiating_dof,
+        field_point; per unit velocity);
+        ``field_point_inside`` (field_point); ``waterline_x``, ``waterline_y``, ``runup``
+        (omega, wave_direction, waterline_point) and ``runup_max`` (omega, waterline_point), its
+        largest amplitude over the headings; ``panel_pressure``,
         ``panel_pressure_diffraction`` (omega, wave_direction, panel) and
         ``panel_pressure_radiation`` (omega, radiating_dof, panel) with ``panel_center``
         (panel, space_coordinate), ``panel_corners`` (panel, corner, space_coordinate).
@@ -82,9 +86,14 @@ def field_totals(raw: RawResults, rao: np.ndarray | None = None,
         surface = np.abs(pts[:, 2]) <= ON_SURFACE
         eta = np.where(surface[None, None, :], to_eta * total, np.nan)
         inc = np.where(surface[None, None, :], to_eta * raw.field_potential[:, :n_dir], np.nan)
+        inc_phi, dif_phi, rad_phi = _split(raw.field_potential, n_dir)
         out["free_surface_elevation"] = (fdim, eta)
         out["incident_elevation"] = (fdim, inc)
         out["field_pressure"] = (fdim, to_p * total)
+        out["field_potential"] = (fdim, total)
+        out["field_potential_incident"] = (fdim, inc_phi)
+        out["field_potential_diffraction"] = (fdim, dif_phi)
+        out["field_potential_radiation"] = (("omega", "radiating_dof", "field_point"), rad_phi)
         out["field_point_inside"] = (("field_point",), np.asarray(raw.field_inside, dtype=bool))
         if raw.field_gradient is not None:
             out["field_velocity"] = (fdim + ("space_coordinate",), _total(raw.field_gradient, n_dir, w, rao))
@@ -98,6 +107,7 @@ def field_totals(raw: RawResults, rao: np.ndarray | None = None,
             runup = runup - np.einsum("wdj,jp->wdp", np.asarray(rao, dtype=complex),
                                       np.asarray(waterline_displacement, dtype=float))
         out["runup"] = (("omega", "wave_direction", "waterline_point"), runup)
+        out["runup_max"] = (("omega", "waterline_point"), np.abs(runup).max(axis=1))
     if raw.panel_potential is not None:
         corners = np.asarray(raw.panel_corners, dtype=float)
         pdim = ("omega", "wave_direction", "panel")
