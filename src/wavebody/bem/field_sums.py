@@ -56,6 +56,7 @@ SKELETON_MIN_POINTS = 600
 SKELETON_DISTANCE = 0.5
 SKELETON_SAMPLE = 160
 SKELETON_TOLERANCE = 1e-6
+SKELETON_SKETCH = 120
 
 
 @dataclass(frozen=True)
@@ -205,9 +206,15 @@ def _skeleton_sums(k: float, points: np.ndarray, remote: np.ndarray, geometry: t
     rows[sample.size:] *= scale
     # one BLAS thread: beside numba's threads (spinning after their loops) more only contend
     with blas_threads(1):
-        _, r_fac, piv = scipy.linalg.qr(rows, mode="economic", pivoting=True, check_finite=False)
-        diag = np.abs(np.diag(r_fac))
-        rank = int(np.count_nonzero(diag > SKELETON_TOLERANCE * diag[0]))
+        # the pivoted QR of a random sketch of the rows (their column space kept to the tolerance),
+        # of the rows themselves when the sketch is too thin for the rank
+        for sketch in (min(rows.shape[0], SKELETON_SKETCH), rows.shape[0]):
+            mixed = rows if sketch == rows.shape[0] else rng.standard_normal((sketch, rows.shape[0])) @ rows
+            _, r_fac, piv = scipy.linalg.qr(mixed, mode="economic", pivoting=True, check_finite=False)
+            diag = np.abs(np.diag(r_fac))
+            rank = int(np.count_nonzero(diag > SKELETON_TOLERANCE * diag[0]))
+            if rank < sketch - 8:
+                break
         if rank >= min(rows.shape) - 8:  # the sample does not tell the rank: leave it to the blocks
             return np.zeros(points.shape[0], dtype=bool)
         skeleton, others = piv[:rank], piv[rank:]
@@ -252,7 +259,8 @@ def _near_box(points: np.ndarray, panels: PanelArrays) -> np.ndarray:
 
 
 def layer_potentials(points: np.ndarray, panels: PanelArrays, sources: np.ndarray, dipoles: np.ndarray | None,
-                     k: float, water_depth: float, tab, ftab) -> tuple[np.ndarray, np.ndarray]:
+                     k: float, water_depth: float, tab, ftab,
+                     cache: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The potentials sum_j S_j(x) sources_j - sum_j D_j(x) dipoles_j at ``points``.
 
     Parameters
@@ -273,6 +281,9 @@ def layer_potentials(points: np.ndarray, panels: PanelArrays, sources: np.ndarra
         Depth (m) or inf.
     tab, ftab : tuple
         The deep-water and finite-depth kernel tables of the frequency (those of the solve).
+    cache : dict, optional
+        Kept between the calls of a sweep (the same points and panels): the block partition and
+        the solid angles, which do not depend on the frequency.
 
     Returns
     -------
@@ -295,12 +306,17 @@ def layer_potentials(points: np.ndarray, panels: PanelArrays, sources: np.ndarra
     workers = numba.get_num_threads()
     threads = np.zeros((workers, pts.shape[0], src.shape[1]), dtype=np.complex128)
     rest = np.arange(pts.shape[0])
-    remote = _remote(pts, p)
+    cache = {} if cache is None else cache
+    if "remote" not in cache:
+        cache["remote"] = _remote(pts, p)
+    remote = cache["remote"]
     if np.count_nonzero(remote) >= SKELETON_MIN_POINTS:
         done = _skeleton_sums(float(k), pts, np.flatnonzero(remote), geometry, src, dip, use_dipoles, threads)
         rest = rest[~done]
     if rest.size:
-        near, far = cluster_pairs(pts[rest], p)
+        if ("blocks", rest.size) not in cache:
+            cache[("blocks", rest.size)] = cluster_pairs(pts[rest], p)
+        near, far = cache[("blocks", rest.size)]
         args = (float(k), pts, np.zeros_like(pts)) + geometry + (src, dip, use_dipoles)
         for blocks, kernel in ((near, _near_sums), (far, _far_sums)):
             if blocks.pairs.shape[0]:
@@ -310,9 +326,12 @@ def layer_potentials(points: np.ndarray, panels: PanelArrays, sources: np.ndarra
                        blocks.panel_start, blocks.panel_end, blocks.pairs, *extra, owner, threads)
     out += threads.sum(axis=0)
     out += 1j * _imaginary_sums(float(k), pts, p, src, dip if use_dipoles else None, water_depth, ftab)
-    near_hull = _near_box(pts, p)
-    if np.any(near_hull):
-        angle[near_hull] = solid_angles(pts[near_hull], p)
+    if "angle" not in cache:
+        near_hull = _near_box(pts, p)
+        cache["angle"] = np.zeros(pts.shape[0])
+        if np.any(near_hull):
+            cache["angle"][near_hull] = solid_angles(pts[near_hull], p)
+    angle[:] = cache["angle"]
     return out, angle
 
 
@@ -399,9 +418,13 @@ def _rankine(px, py, pz, j, centers, normals, radii, corners, qpoints, qweights,
     panel_integrals(px, py, pz, j, corners, normals, centers, radii, qpoints, qweights, o)
     s_r = o[0]
     d_r = o[4]
-    panel_integrals(px, py, -pz, j, corners, normals, centers, radii, qpoints, qweights, o)
-    s_r += o[0]
-    d_r += o[4]
+    if pz == 0.0:  # a point of the free surface is its own image
+        s_r += s_r
+        d_r += d_r
+    else:
+        panel_integrals(px, py, -pz, j, corners, normals, centers, radii, qpoints, qweights, o)
+        s_r += o[0]
+        d_r += o[4]
     if finite:
         panel_integrals(px, py, -2.0 * depth - pz, j, corners, normals, centers, radii, qpoints, qweights, o)
         s_r += o[0]

@@ -65,6 +65,7 @@ class Prepared:
     extent: float
     radius: float
     twins: Twins | None = None
+    field_cache: dict = field(default_factory=dict)
     _disk: tuple = (np.zeros(2), 0.0)
     _reduced: PanelArrays | None = None
     _lid_blocks: dict = field(default_factory=dict)

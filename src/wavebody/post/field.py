@@ -11,6 +11,7 @@ formed from these with the RAOs by :mod:`wavebody.post.field_totals`.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -163,9 +164,12 @@ def _evaluator(result: FrequencyResult, columns: np.ndarray, points: np.ndarray)
     sigma = result.lid_sources[:, columns] if lid is not None else None
 
     def evaluate(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        values, angle = layer_potentials(pts, p, vn, phi, kq, args.water_depth, tab, ftab)
+        # what does not depend on the frequency kept for the sweep's next ones, per set of points
+        key = hashlib.sha1(np.ascontiguousarray(pts).tobytes()).hexdigest()
+        caches = prep.field_cache.setdefault(key, ({}, {}))
+        values, angle = layer_potentials(pts, p, vn, phi, kq, args.water_depth, tab, ftab, caches[0])
         if lid is not None:  # the lid's field is that of the source layer -int_L G sigma
-            extra, _ = layer_potentials(pts, lid, -sigma, None, kq, args.water_depth, tab, ftab)
+            extra, _ = layer_potentials(pts, lid, -sigma, None, kq, args.water_depth, tab, ftab, caches[1])
             values += extra
         return values, angle
 
