@@ -530,7 +530,8 @@ def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoi
     """The far blocks' sums, each block's S and D (stacked, 2 p x q) by an adaptive cross
     approximation with partial pivoting (Bebendorf 2000): crosses of one row and one column of
     the remainder, each evaluated entry by entry, until the last cross is below ``tol`` of the
-    approximation's Frobenius norm; then S @ src - D @ dip through the factors, into
+    approximation's Frobenius norm (estimated by the sum of the crosses' squared norms); then
+    S @ src - D @ dip through the factors, into
     ``out[worker]`` (the blocks of ``owner``)."""
     c = src.shape[1]
     for tid in prange(out.shape[0]):
@@ -618,16 +619,9 @@ def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoi
                 for e in range(q):
                     v[rank, e] = row[e]
                     vv += row[e] * row[e]
-                cross = 0.0
-                for l in range(rank):
-                    su = 0.0
-                    sv = 0.0
-                    for a in range(2 * p):
-                        su += u[l, a] * u[rank, a]
-                    for e in range(q):
-                        sv += v[l, e] * v[rank, e]
-                    cross += su * sv
-                norm2 += uu * vv + 2.0 * cross
+                # the norm's estimate without the crosses' inner products (the crosses of partial
+                # pivoting are nearly orthogonal; the r^2 (p + q) products cost more than the entries)
+                norm2 += uu * vv
                 rank += 1
                 if uu * vv <= tol * tol * norm2:
                     break
