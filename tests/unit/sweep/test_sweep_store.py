@@ -107,3 +107,22 @@ def test_an_empty_folder_is_no_store(tmp_path):
     (tmp_path / "s" / ".omega_0000.json.abc.tmp").write_text("half")
     store = FrequencyStore(tmp_path / "s", {})
     assert not store.exists() and store.completed() == []
+
+
+def test_the_wave_field_survives_the_store_and_changes_the_fingerprint(tmp_path, small_hull):
+    """A frequency's field, waterline and panel potentials come back from the store as solved, and
+    a changed set of field points is a changed case (``--resume`` refuses it)."""
+    from wavebody.post.field import FieldRequest
+    from wavebody.sweep.driver import solve
+
+    request = FieldRequest(points=[[3.0, 0.0, 0.0], [0.0, 0.0, -0.3]], gradient=True, waterline=True, hull=True)
+    raw = solve(small_hull, omega=[1.2], dofs=["Heave"], field=request, diagnostics=False)
+    store = FrequencyStore(tmp_path / "s", sweep_fingerprint(small_hull, {"omega": [1.2], "field": request}))
+    store.save(0, raw)
+    back = store.load(0)
+    for name in ("field_points", "field_inside", "field_potential", "field_gradient", "waterline_points",
+                 "waterline_potential", "panel_corners", "panel_potential"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(raw, name), err_msg=name)
+    moved = FieldRequest(points=[[3.0, 0.0, 0.0], [0.0, 0.0, -0.4]], gradient=True, waterline=True, hull=True)
+    other = FrequencyStore(tmp_path / "s", sweep_fingerprint(small_hull, {"omega": [1.2], "field": moved}))
+    assert "field" in other.differences()
