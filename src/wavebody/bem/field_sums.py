@@ -57,6 +57,10 @@ SKELETON_DISTANCE = 0.5
 SKELETON_SAMPLE = 160
 SKELETON_TOLERANCE = 1e-6
 SKELETON_SKETCH = 120
+#: Beyond this many panel radii a panel's Rankine integrals seen from the free surface are its
+#: second-order expansion about the centroid (one root instead of the Gauss rule's four; the
+#: relative error (r / d)^4 below 1e-5).
+QUADRUPOLE_RADII = 16.0
 
 
 @dataclass(frozen=True)
@@ -302,7 +306,8 @@ def layer_potentials(points: np.ndarray, panels: PanelArrays, sources: np.ndarra
     finite = bool(np.isfinite(water_depth))
     depth = float(water_depth) if finite else 0.0
     p = panels
-    geometry = (p.centers, p.normals, p.areas, p.radii, p.corners, p.qpoints, p.qweights, finite, depth, tab, ftab)
+    geometry = (p.centers, p.normals, p.areas, p.radii, p.corners, p.qpoints, p.qweights, panel_moments(p), finite,
+                depth, tab, ftab)
     workers = numba.get_num_threads()
     threads = np.zeros((workers, pts.shape[0], src.shape[1]), dtype=np.complex128)
     rest = np.arange(pts.shape[0])
@@ -432,9 +437,57 @@ def _rankine(px, py, pz, j, centers, normals, radii, corners, qpoints, qweights,
     return s_r, d_r
 
 
+@njit(cache=True, inline="always")
+def _quadrupole(px, py, pz, j, centers, normals, areas, moments):
+    """(int_j 1/r dS, int_j d/dn_xi 1/r dS) at the point p by the panel's expansion about its
+    centroid c to second order: A / d + Q : grad grad (1/d) / 2, Q the panel's second moments
+    (:func:`panel_moments`), and the normal derivative of that; the error is of the fourth order
+    in the panel's radius over the distance, as the 2 x 2 Gauss rule's."""
+    rx = px - centers[j, 0]
+    ry = py - centers[j, 1]
+    rz = pz - centers[j, 2]
+    d2 = rx * rx + ry * ry + rz * rz
+    inv = 1.0 / np.sqrt(d2)
+    inv2 = inv * inv
+    inv3 = inv2 * inv
+    inv5 = inv3 * inv2
+    qxx = moments[j, 0]
+    qyy = moments[j, 1]
+    qzz = moments[j, 2]
+    qxy = moments[j, 3]
+    qxz = moments[j, 4]
+    qyz = moments[j, 5]
+    trace = qxx + qyy + qzz
+    qrx = qxx * rx + qxy * ry + qxz * rz
+    qry = qxy * rx + qyy * ry + qyz * rz
+    qrz = qxz * rx + qyz * ry + qzz * rz
+    rqr = rx * qrx + ry * qry + rz * qrz
+    area = areas[j]
+    s = area * inv + 0.5 * (3.0 * rqr * inv5 - trace * inv3)
+    # T_c = Q_ab d_a d_b d_c (1/d) = -15 (r.Q.r) r_c / d^7 + 3 (tr Q r_c + 2 (Q r)_c) / d^5
+    inv7 = inv5 * inv2
+    tx = -15.0 * rqr * rx * inv7 + 3.0 * (trace * rx + 2.0 * qrx) * inv5
+    ty = -15.0 * rqr * ry * inv7 + 3.0 * (trace * ry + 2.0 * qry) * inv5
+    tz = -15.0 * rqr * rz * inv7 + 3.0 * (trace * rz + 2.0 * qrz) * inv5
+    nx = normals[j, 0]
+    ny = normals[j, 1]
+    nz = normals[j, 2]
+    d = area * (nx * rx + ny * ry + nz * rz) * inv3 - 0.5 * (nx * tx + ny * ty + nz * tz)
+    return s, d
+
+
+def panel_moments(panels: PanelArrays) -> np.ndarray:
+    """(n, 6) second moments of the panels about their centroids, Q = int (xi - c)(xi - c)^T dS
+    (m^4), as xx, yy, zz, xy, xz, yz, by the panels' Gauss rule."""
+    r = panels.qpoints - panels.centers[:, None, :]
+    w = panels.qweights
+    pairs = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
+    return np.ascontiguousarray(np.stack([(w * r[:, :, a] * r[:, :, b]).sum(axis=1) for a, b in pairs], axis=1))
+
+
 @njit(cache=True)
-def _line(i_of, j_of, count, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite,
-          depth, tab, ftab, s_out, d_out):
+def _line(i_of, j_of, count, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, moments,
+          finite, depth, tab, ftab, s_out, d_out):
     """The real (S, D) of ``count`` pairs (point ``i_of[e]``, panel ``j_of[e]``) into ``s_out``,
     ``d_out``: a row (one point, many panels) or a column (many points, one panel) of a block.
     In deep water the pairs of the centroid rule go through the batched kernel
@@ -456,10 +509,26 @@ def _line(i_of, j_of, count, k, points, fnormals, centers, normals, areas, radii
         cy = centers[j, 1]
         cz = centers[j, 2]
         d_img = np.sqrt((px - cx) ** 2 + (py - cy) ** 2 + (pz + cz) ** 2)
-        if not finite and _rule(d_img, radii[j], k) == 0:
-            s_r, d_r = _rankine(px, py, pz, j, centers, normals, radii, corners, qpoints, qweights, finite, depth, o)
+        if _rule(d_img, radii[j], k) == 0:
+            if d_img > QUADRUPOLE_RADII * radii[j] and pz == 0.0:  # the panel as a source quadrupole
+                s_r, d_r = _quadrupole(px, py, pz, j, centers, normals, areas, moments)
+                s_r += s_r
+                d_r += d_r
+                if finite:  # the sea-bed image, twice as far
+                    s_b, d_b = _quadrupole(px, py, -2.0 * depth - pz, j, centers, normals, areas, moments)
+                    s_r += s_b
+                    d_r += d_b
+            else:
+                s_r, d_r = _rankine(px, py, pz, j, centers, normals, radii, corners, qpoints, qweights, finite, depth,
+                                    o)
             s_out[e] = s_r
             d_out[e] = d_r
+            if finite:  # the finite-depth wave term has no batched kernel: the centroid rule here
+                ws, wx = _accumulate(px, py, pz, 0.0, 0.0, 0.0, cx, cy, cz, areas[j], normals[j, 0], normals[j, 1],
+                                     normals[j, 2], k, True, finite, tab, ftab)
+                s_out[e] += ws
+                d_out[e] += wx
+                continue
             rh = np.sqrt((px - cx) ** 2 + (py - cy) ** 2)
             which[nb] = e
             brh[nb] = rh
@@ -493,8 +562,8 @@ def _line(i_of, j_of, count, k, points, fnormals, centers, normals, areas, radii
 
 
 @njit(cache=True, parallel=True)
-def _near_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite, depth, tab,
-               ftab, src, dip, use_dipoles, p_idx, p_start, p_end, q_idx, q_start, q_end, pairs, owner, out):
+def _near_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, moments, finite, depth,
+               tab, ftab, src, dip, use_dipoles, p_idx, p_start, p_end, q_idx, q_start, q_end, pairs, owner, out):
     """The near blocks' sums, row by row (:func:`_line`), into ``out[worker]`` (the blocks of
     ``owner``)."""
     c = src.shape[1]
@@ -513,7 +582,7 @@ def _near_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpo
                 i = p_idx[a]
                 rows[:] = i
                 _line(rows, cols, q, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                      finite, depth, tab, ftab, s_row, d_row)
+                      moments, finite, depth, tab, ftab, s_row, d_row)
                 for e in range(q):
                     j = cols[e]
                     for col in range(c):
@@ -524,9 +593,9 @@ def _near_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpo
 
 
 @njit(cache=True, parallel=True)
-def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite, depth, tab,
-              ftab, src, dip, use_dipoles, p_idx, p_start, p_end, q_idx, q_start, q_end, pairs, tol, max_rank, owner,
-              out):
+def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, moments, finite, depth,
+              tab, ftab, src, dip, use_dipoles, p_idx, p_start, p_end, q_idx, q_start, q_end, pairs, tol, max_rank,
+              owner, out):
     """The far blocks' sums, each block's S and D (stacked, 2 p x q) by an adaptive cross
     approximation with partial pivoting (Bebendorf 2000): crosses of one row and one column of
     the remainder, each evaluated entry by entry, until the last cross is below ``tol`` of the
@@ -575,7 +644,7 @@ def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoi
                 i = p_idx[p0 + (r_star % p)]
                 row_i[:] = i  # the row of point i: its S and D entries at once
                 _line(row_i, cols, q, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                      finite, depth, tab, ftab, row, row_d)
+                      moments, finite, depth, tab, ftab, row, row_d)
                 if r_star >= p:
                     for e in range(q):
                         row[e] = row_d[e] * scale
@@ -603,7 +672,7 @@ def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoi
                 j = q_idx[q0 + j_star]
                 col_j[:] = j  # the column of panel j: S rows, then D rows
                 _line(rows_p, col_j, p, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                      finite, depth, tab, ftab, col_s, col_d)
+                      moments, finite, depth, tab, ftab, col_s, col_d)
                 for a in range(p):
                     col[a] = col_s[a]
                     col[p + a] = col_d[a] * scale
@@ -650,8 +719,8 @@ def _far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoi
 
 
 @njit(cache=True, parallel=True)
-def _dense(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite, depth, tab, ftab,
-           rows_of, out):
+def _dense(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, moments, finite, depth, tab,
+           ftab, rows_of, out):
     """The real S rows (first half of ``out``) and D rows (second half) of the points ``rows_of``."""
     m = rows_of.shape[0]
     n = centers.shape[0]
@@ -660,7 +729,7 @@ def _dense(k, points, fnormals, centers, normals, areas, radii, corners, qpoints
         rows = np.full(n, rows_of[a])
         s_row = np.empty(n)
         d_row = np.empty(n)
-        _line(rows, cols, n, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, finite,
-              depth, tab, ftab, s_row, d_row)
+        _line(rows, cols, n, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, moments,
+              finite, depth, tab, ftab, s_row, d_row)
         out[a] = s_row
         out[m + a] = d_row

@@ -94,3 +94,27 @@ def test_solid_angle_tells_inside_from_outside():
     points = np.array([[0.0, 0.0, -1.0], [0.3, 0.2, 0.0], [1.5, 0.0, -1.0], [0.0, 3.0, 0.0], [0.0, 0.0, -2.5]])
     angle = fs.solid_angles(points, panels)
     np.testing.assert_allclose(np.abs(angle), [4 * np.pi, 4 * np.pi, 0, 0, 0], atol=1e-4)  # the far panels by Gauss
+
+
+def test_quadrupole_expansion_equals_the_panel_integrals_far_away():
+    from numba import njit
+
+    from wavebody.green.rankine import panel_integrals_py
+
+    hull = sphere(1.0, panels=200)
+    panels = PanelArrays.from_mesh(hull)
+    moments = fs.panel_moments(panels)
+    quad = njit(lambda p, j, c, n, a, m: fs._quadrupole(p[0], p[1], p[2], j, c, n, a, m))
+    rng = np.random.default_rng(4)
+    worst = 0.0
+    for j in rng.choice(panels.n, 20, replace=False):
+        direction = rng.normal(size=3)
+        direction[2] = -abs(direction[2])
+        for ratio in (fs.QUADRUPOLE_RADII, 30.0, 100.0):
+            point = panels.centers[j] + ratio * panels.radii[j] * direction / np.linalg.norm(direction)
+            exact = panel_integrals_py(point, panels.corners[j], panels.normals[j], panels.centers[j],
+                                       1e9, panels.qpoints[j], panels.qweights[j])  # the exact formulas
+            s, d = quad(point, j, panels.centers, panels.normals, panels.areas, moments)
+            worst = max(worst, abs(s - exact[0]) / abs(exact[0]),
+                        abs(d - exact[4]) / (panels.areas[j] / (ratio * panels.radii[j]) ** 2))
+    assert worst < 2e-5
