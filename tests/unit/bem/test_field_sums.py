@@ -1,5 +1,5 @@
-"""The field kernel (wavebody.bem.field_sums): its sums against the influence matrices the solver
-assembles (an independent path: the hull's Block with the points as collocation points), every
+"""The field sums (wavebody.bem.field_sums, field_blocks, field_kernels) against the influence
+matrices the solver assembles (an independent path: the hull's Block with the points as collocation points), every
 route of the compressed evaluation (near blocks, cross-approximated far blocks, the skeleton of
 the whole hull), the block partition and the solid angles."""
 
@@ -8,6 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import wavebody.bem.field_blocks as fb
+import wavebody.bem.field_kernels as fk
 import wavebody.bem.field_sums as fs
 from wavebody.bem.assembly import Block
 from wavebody.bem.panels import PanelArrays
@@ -58,7 +60,7 @@ def test_sums_equal_the_solver_influence_matrices(depth):
     # the imaginary part's rule differs from the matrices' only within a few panels of the
     # free-surface image (their finer rule there); elsewhere the two agree to the compression
     assert np.abs(got - want).max() < 2e-5 * np.abs(want).max()
-    remote = fs._remote(points, panels)
+    remote = fb.remote_points(points, panels)
     assert remote.sum() >= fs.SKELETON_MIN_POINTS and (~remote).sum() > 100  # both routes taken
 
 
@@ -70,7 +72,7 @@ def test_direct_route_alone_equals_the_compressed(monkeypatch):
     k, tab, ftab = _tables(2.5, np.inf)
     compressed, _ = fs.layer_potentials(points, panels, src, None, k, np.inf, tab, ftab)
     monkeypatch.setattr(fs, "SKELETON_MIN_POINTS", 10 ** 9)
-    monkeypatch.setattr(fs, "ADMISSIBLE", 1e9)  # every block near: entry by entry
+    monkeypatch.setattr(fb, "ADMISSIBLE", 1e9)  # every block near: entry by entry
     direct, _ = fs.layer_potentials(points, panels, src, None, k, np.inf, tab, ftab)
     assert np.abs(compressed - direct).max() < 1e-5 * np.abs(direct).max()
 
@@ -80,7 +82,7 @@ def test_blocks_cover_every_pair_once():
     panels = PanelArrays.from_mesh(sphere(1.0, panels=400))
     points = _cloud(rng, 3000)
     count = np.zeros((len(points), panels.n), dtype=int)
-    near, far = fs.cluster_pairs(points, panels)
+    near, far = fb.cluster_pairs(points, panels)
     for blocks in (near, far):
         for c, d in blocks.pairs:
             rows = blocks.points[blocks.point_start[c]:blocks.point_end[c]]
@@ -103,14 +105,14 @@ def test_quadrupole_expansion_equals_the_panel_integrals_far_away():
 
     hull = sphere(1.0, panels=200)
     panels = PanelArrays.from_mesh(hull)
-    moments = fs.panel_moments(panels)
-    quad = njit(lambda p, j, c, n, a, m: fs._quadrupole(p[0], p[1], p[2], j, c, n, a, m))
+    moments = fk.panel_moments(panels)
+    quad = njit(lambda p, j, c, n, a, m: fk.quadrupole(p[0], p[1], p[2], j, c, n, a, m))
     rng = np.random.default_rng(4)
     worst = 0.0
     for j in rng.choice(panels.n, 20, replace=False):
         direction = rng.normal(size=3)
         direction[2] = -abs(direction[2])
-        for ratio in (fs.QUADRUPOLE_RADII, 30.0, 100.0):
+        for ratio in (fk.QUADRUPOLE_RADII, 30.0, 100.0):
             point = panels.centers[j] + ratio * panels.radii[j] * direction / np.linalg.norm(direction)
             exact = panel_integrals_py(point, panels.corners[j], panels.normals[j], panels.centers[j],
                                        1e9, panels.qpoints[j], panels.qweights[j])  # the exact formulas
