@@ -16,19 +16,32 @@ from numba import njit, prange
 
 from wavebody._numba import install as _install_kernel_cache
 from wavebody.bem.panels import PanelArrays
-from wavebody.bem.wave_quadrature import M_INV_4PI, _accumulate, _deep_parts, _entry, _normal_part, _real, _rule
+from wavebody.bem.wave_quadrature import (
+    M_INV_4PI,
+    _accumulate,
+    _deep_parts,
+    _entry,
+    _kernel_real,
+    _normal_part,
+    _real,
+    _rule,
+)
 from wavebody.green.infinite_depth import wave_terms
 from wavebody.green.rankine import panel_integrals
 
 _install_kernel_cache()  # before the kernels below are decorated: their cache directory
 
 __all__ = ["near_sums", "far_sums", "dense_rows", "angles", "line", "pair", "quadrupole", "panel_moments",
-           "QUADRUPOLE_RADII"]
+           "finite_depth_table", "QUADRUPOLE_RADII"]
 
 #: Beyond this many panel radii a panel's Rankine integrals seen from the free surface are its
 #: second-order expansion about the centroid (one root instead of the Gauss rule's four; the
 #: relative error (r / d)^4 below 1e-5).
 QUADRUPOLE_RADII = 16.0
+#: The finite-depth table's step is the depth over this; it serves the pairs at least
+#: TABLE_MIN_STEPS steps from the image of the source (the cubics' error below ~1e-5 there).
+TABLE_STEPS_PER_DEPTH = 100
+TABLE_MIN_STEPS = 20.0
 
 
 @njit(cache=True, parallel=True)
@@ -139,14 +152,78 @@ def panel_moments(panels: PanelArrays) -> np.ndarray:
     return np.ascontiguousarray(np.stack([(w * r[:, :, a] * r[:, :, b]).sum(axis=1) for a, b in pairs], axis=1))
 
 
+@njit(cache=True, inline="always")
+def _lagrange(t):
+    """The cubic Lagrange weights of the nodes 0, 1, 2, 3 at t."""
+    return (-(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0, t * (t - 2.0) * (t - 3.0) / 2.0,
+            -t * (t - 1.0) * (t - 3.0) / 2.0, t * (t - 1.0) * (t - 2.0) / 6.0)
+
+
+@njit(cache=True, inline="always")
+def _from_table(table, x, y):
+    """(value, d/dR, d/dzeta) of the finite-depth wave term at a free-surface point from the
+    frequency's table (:func:`finite_depth_table`), x = R / step and y = -zeta / step: the
+    tensor-product cubic through the 4 x 4 nodes around."""
+    i0 = min(max(int(x) - 1, 0), table.shape[1] - 4)
+    j0 = min(max(int(y) - 1, 0), table.shape[2] - 4)
+    wx0, wx1, wx2, wx3 = _lagrange(x - i0)
+    wy0, wy1, wy2, wy3 = _lagrange(y - j0)
+    out0 = 0.0
+    out1 = 0.0
+    out2 = 0.0
+    for a in range(4):
+        wa = wx0 if a == 0 else (wx1 if a == 1 else (wx2 if a == 2 else wx3))
+        for b in range(4):
+            w = wa * (wy0 if b == 0 else (wy1 if b == 1 else (wy2 if b == 2 else wy3)))
+            out0 += w * table[0, i0 + a, j0 + b]
+            out1 += w * table[1, i0 + a, j0 + b]
+            out2 += w * table[2, i0 + a, j0 + b]
+    return out0, out1, out2
+
+
+@njit(cache=True, parallel=True)
+def _fill_table(k, step, tab, ftab, out):
+    for a in prange(out.shape[1]):
+        rh = a * step
+        for b in range(out.shape[2]):
+            qz = -b * step
+            if a == 0 and b == 0:  # the singular corner: never used (closer than TABLE_MIN_STEPS)
+                out[0, a, b] = 0.0
+                out[1, a, b] = 0.0
+                out[2, a, b] = 0.0
+                continue
+            val, d_r, d_z, d_zeta = _kernel_real(rh, 0.0, qz, k, True, tab, ftab)
+            out[0, a, b] = val
+            out[1, a, b] = d_r
+            out[2, a, b] = d_zeta
+
+
+def finite_depth_table(k: float, water_depth: float, reach: float, tab, ftab) -> tuple[np.ndarray, float]:
+    """The finite-depth wave term seen from the free surface z = 0 (value, d/dR, d/dzeta, the
+    sea-bed image left out as :func:`wavebody.bem.wave_quadrature._kernel_real` gives it) on a
+    grid of R in [0, ``reach``] and zeta in [-h, 0] of step h / :data:`TABLE_STEPS_PER_DEPTH`:
+    (3, n_R, n_zeta) and the step (m). Interpolated by cubics (:func:`_from_table`) at the pairs
+    at least :data:`TABLE_MIN_STEPS` steps from the source's image (the kernel's logarithmic
+    singularity there), it costs a fraction of the kernel's evaluation; the error is about 1e-5 of
+    each quantity's scale at worst (tested), far less in the sums."""
+    step = float(water_depth) / TABLE_STEPS_PER_DEPTH
+    n_r = int(np.ceil(reach / step)) + 4
+    table = np.empty((3, n_r, TABLE_STEPS_PER_DEPTH + 1))
+    _fill_table(float(k), step, tab, ftab, table)
+    return table, step
+
+
 @njit(cache=True)
-def line(i_of, j_of, count, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, moments,
+def line(i_of, j_of, count, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, aux,
           finite, depth, tab, ftab, s_out, d_out):
     """The real (S, D) of ``count`` pairs (point ``i_of[e]``, panel ``j_of[e]``) into ``s_out``,
     ``d_out``: a row (one point, many panels) or a column (many points, one panel) of a block.
     In deep water the pairs of the centroid rule go through the batched kernel
     (:func:`wavebody.green.infinite_depth.wave_terms`: its passes overlap from one entry to the
     next), the others through :func:`pair`'s rules."""
+    moments = aux[0]
+    table = aux[1]
+    step = aux[2]
     o = np.empty(5)
     bx = np.empty(count)
     by = np.empty(count)
@@ -178,8 +255,16 @@ def line(i_of, j_of, count, k, points, fnormals, centers, normals, areas, radii,
             s_out[e] = s_r
             d_out[e] = d_r
             if finite:  # the finite-depth wave term has no batched kernel: the centroid rule here
-                ws, wx = _accumulate(px, py, pz, 0.0, 0.0, 0.0, cx, cy, cz, areas[j], normals[j, 0], normals[j, 1],
-                                     normals[j, 2], k, True, finite, tab, ftab)
+                rh = np.sqrt((px - cx) ** 2 + (py - cy) ** 2)
+                if step > 0.0 and pz == 0.0 and d_img >= TABLE_MIN_STEPS * step and rh < (table.shape[1] - 3) * step:
+                    val, d_r, d_zeta = _from_table(table, rh / step, -cz / step)
+                    inv_rh = 1.0 / rh if rh > 0.0 else 0.0
+                    ws = areas[j] * val
+                    wx = areas[j] * _normal_part(px - cx, py - cy, inv_rh, d_r, 0.0, d_zeta, 0.0, 0.0, 0.0,
+                                                 normals[j, 0], normals[j, 1], normals[j, 2], True)
+                else:
+                    ws, wx = _accumulate(px, py, pz, 0.0, 0.0, 0.0, cx, cy, cz, areas[j], normals[j, 0],
+                                         normals[j, 1], normals[j, 2], k, True, finite, tab, ftab)
                 s_out[e] += ws
                 d_out[e] += wx
                 continue
@@ -216,7 +301,7 @@ def line(i_of, j_of, count, k, points, fnormals, centers, normals, areas, radii,
 
 
 @njit(cache=True, parallel=True)
-def near_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, moments, finite, depth,
+def near_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, aux, finite, depth,
                tab, ftab, src, dip, use_dipoles, p_idx, p_start, p_end, q_idx, q_start, q_end, pairs, owner, out):
     """The near blocks' sums, row by row (:func:`line`), into ``out[worker]`` (the blocks of
     ``owner``)."""
@@ -236,7 +321,7 @@ def near_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoi
                 i = p_idx[a]
                 rows[:] = i
                 line(rows, cols, q, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                      moments, finite, depth, tab, ftab, s_row, d_row)
+                      aux, finite, depth, tab, ftab, s_row, d_row)
                 for e in range(q):
                     j = cols[e]
                     for col in range(c):
@@ -247,7 +332,7 @@ def near_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoi
 
 
 @njit(cache=True, parallel=True)
-def far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, moments, finite, depth,
+def far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, aux, finite, depth,
               tab, ftab, src, dip, use_dipoles, p_idx, p_start, p_end, q_idx, q_start, q_end, pairs, tol, max_rank,
               owner, out):
     """The far blocks' sums, each block's S and D (stacked, 2 p x q) by an adaptive cross
@@ -298,7 +383,7 @@ def far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoin
                 i = p_idx[p0 + (r_star % p)]
                 row_i[:] = i  # the row of point i: its S and D entries at once
                 line(row_i, cols, q, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                      moments, finite, depth, tab, ftab, row, row_d)
+                      aux, finite, depth, tab, ftab, row, row_d)
                 if r_star >= p:
                     for e in range(q):
                         row[e] = row_d[e] * scale
@@ -326,7 +411,7 @@ def far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoin
                 j = q_idx[q0 + j_star]
                 col_j[:] = j  # the column of panel j: S rows, then D rows
                 line(rows_p, col_j, p, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights,
-                      moments, finite, depth, tab, ftab, col_s, col_d)
+                      aux, finite, depth, tab, ftab, col_s, col_d)
                 for a in range(p):
                     col[a] = col_s[a]
                     col[p + a] = col_d[a] * scale
@@ -373,7 +458,7 @@ def far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoin
 
 
 @njit(cache=True, parallel=True)
-def dense_rows(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, moments, finite, depth,
+def dense_rows(k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, aux, finite, depth,
                tab, ftab, rows_of, out):
     """The real S rows (first half of ``out``) and D rows (second half) of the points ``rows_of``."""
     m = rows_of.shape[0]
@@ -383,7 +468,7 @@ def dense_rows(k, points, fnormals, centers, normals, areas, radii, corners, qpo
         rows = np.full(n, rows_of[a])
         s_row = np.empty(n)
         d_row = np.empty(n)
-        line(rows, cols, n, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, moments,
+        line(rows, cols, n, k, points, fnormals, centers, normals, areas, radii, corners, qpoints, qweights, aux,
               finite, depth, tab, ftab, s_row, d_row)
         out[a] = s_row
         out[m + a] = d_row

@@ -163,8 +163,13 @@ def layer_potentials(points: np.ndarray, panels: PanelArrays, sources: np.ndarra
     finite = bool(np.isfinite(water_depth))
     depth = float(water_depth) if finite else 0.0
     p = panels
-    geometry = (p.centers, p.normals, p.areas, p.radii, p.corners, p.qpoints, p.qweights, fk.panel_moments(p), finite,
-                depth, tab, ftab)
+    table, step = np.zeros((3, 4, 4)), 0.0
+    if finite and np.any(pts[:, 2] == 0.0):  # points on the free surface: the wave term from a table
+        xy = np.concatenate([pts[:, :2], p.centers[:, :2]])
+        table, step = fk.finite_depth_table(float(k), depth, float(np.hypot(*np.ptp(xy, axis=0))), tab, ftab)
+    aux = (fk.panel_moments(p), table, step)
+    geometry = (p.centers, p.normals, p.areas, p.radii, p.corners, p.qpoints, p.qweights, aux, finite, depth, tab,
+                ftab)
     workers = numba.get_num_threads()
     threads = np.zeros((workers, pts.shape[0], src.shape[1]), dtype=np.complex128)
     rest = np.arange(pts.shape[0])

@@ -120,3 +120,31 @@ def test_quadrupole_expansion_equals_the_panel_integrals_far_away():
             worst = max(worst, abs(s - exact[0]) / abs(exact[0]),
                         abs(d - exact[4]) / (panels.areas[j] / (ratio * panels.radii[j]) ** 2))
     assert worst < 2e-5
+
+
+def test_finite_depth_table_equals_the_kernel():
+    """The free-surface table of the finite-depth wave term against the kernel itself at random
+    pairs beyond its lower limit (the kernel evaluated independently, pair by pair)."""
+    from numba import njit
+
+    from wavebody.bem.wave_quadrature import _kernel_real
+
+    depth = 3.0
+    k, tab, ftab = _tables(1.7, depth)
+    table, step = fk.finite_depth_table(k, depth, 30.0, tab, ftab)
+    interpolate = njit(lambda t, x, y: fk._from_table(t, x, y))
+    kernel = njit(lambda r, z, tb, ft: _kernel_real(r, 0.0, z, 1.0, True, tb, ft))
+    rng = np.random.default_rng(5)
+    worst = 0.0
+    for _ in range(2000):
+        r, zeta = rng.uniform(0.0, 29.0), -rng.uniform(0.0, depth)
+        rho = np.hypot(r, zeta)
+        if rho < fk.TABLE_MIN_STEPS * step:
+            continue
+        got = interpolate(table, r / step, -zeta / step)
+        want = kernel(r, zeta, tab, ftab)
+        # each against its scale: the value's, and for the derivatives the value over the distance
+        scales = (abs(want[0]), abs(want[0]) / rho + abs(want[1]), abs(want[0]) / rho + abs(want[3]))
+        for a, b, scale in zip(got, (want[0], want[1], want[3]), scales):
+            worst = max(worst, abs(a - b) / (scale + 1e-3))
+    assert worst < 2e-5  # measured 9e-6
