@@ -339,8 +339,7 @@ def far_sums(k, points, fnormals, centers, normals, areas, radii, corners, qpoin
     approximation with partial pivoting (Bebendorf 2000): crosses of one row and one column of
     the remainder, each evaluated entry by entry, until the last cross is below ``tol`` of the
     approximation's Frobenius norm (estimated by the sum of the crosses' squared norms); then
-    S @ src - D @ dip through the factors, into
-    ``out[worker]`` (the blocks of ``owner``)."""
+    S @ src - D @ dip through the factors, into ``out[worker]`` (the blocks of ``owner``)."""
     c = src.shape[1]
     for tid in prange(out.shape[0]):
         for b in range(pairs.shape[0]):
