@@ -20,26 +20,7 @@ def atomic_replace(path: str | os.PathLike[str], write, *, suffix: str = ".tmp")
     file untouched (the temporary file is removed), and the new file keeps the permissions of the
     file it replaces (0o644 for a new file).
     """
-    target = Path(path)
-    try:
-        mode = target.stat().st_mode & 0o7777
-    except OSError:
-        mode = 0o644
-    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix, dir=target.parent)
-    os.close(fd)
-    tmp = Path(name)
-    try:
-        write(tmp)
-        with open(tmp, "rb+") as handle:
-            os.fsync(handle.fileno())
-        os.chmod(tmp, mode)
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    atomic_replace_all([(path, write)], suffix=suffix)
 
 
 def _atomic_write_text(path: str | os.PathLike[str], text: str) -> None:

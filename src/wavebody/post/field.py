@@ -209,13 +209,15 @@ def frequency_fields(result: FrequencyResult, request: FieldRequest) -> dict[str
     """The one-frequency arrays of :class:`~wavebody.bem.results.RawResults` that ``request``
     asks for: ``field_potential``, ``field_gradient``, ``waterline_potential`` and
     ``panel_potential`` (leading axis of length 1; columns of
-    :data:`~wavebody.bem.results.FIELD_COLUMNS`), with the frequency-independent ``field_inside``."""
+    :data:`~wavebody.bem.results.FIELD_COLUMNS`), with the frequency-independent
+    ``field_points``, ``field_inside``, ``waterline_points`` and ``panel_corners``."""
     args = result.prepared.problem.arguments
     n_dir = result.n_user
     out: dict[str, np.ndarray] = {}
     if request.points.shape[0]:
         fp = field_potentials(result, request.points, gradient=request.gradient)
         out["field_potential"] = np.concatenate([fp.incident, fp.diffraction, fp.radiation])[None]
+        out["field_points"] = request.points
         out["field_inside"] = fp.inside
         if request.gradient:
             out["field_gradient"] = np.concatenate([fp.incident_gradient, fp.diffraction_gradient,
@@ -223,9 +225,10 @@ def frequency_fields(result: FrequencyResult, request: FieldRequest) -> dict[str
     panel = _panel_columns(result, n_dir) if (request.hull or request.waterline) else None
     if request.hull:
         out["panel_potential"] = panel[None]
+        out["panel_corners"] = result.prepared.panels.corners
     if request.waterline:
         corners = result.prepared.panels.corners
-        panels, _ = waterline_edges(corners)
+        panels, out["waterline_points"] = waterline_edges(corners)
         values = panel[:, panels]
         if not result.limit:
             # the centroid's potential carried to z = 0 by the free-surface condition dphi/dz = K phi

@@ -48,7 +48,7 @@ from wavebody.errors import InputError
 from wavebody.mesh.mesh import Mesh
 from wavebody.modes import ModeSet
 from wavebody.post.far_field import FarField, far_field
-from wavebody.post.field import FieldRequest, frequency_fields, waterline_edges
+from wavebody.post.field import FieldRequest, frequency_fields
 from wavebody.post.loads import FrequencyLoads, frequency_loads, limit_added_mass
 from wavebody.sweep.combine import concatenate
 
@@ -265,14 +265,7 @@ def _one_frequency(prep: Prepared, w: float, memory: dict) -> tuple[RawResults, 
 
 def _with_fields(record: RawResults, result: FrequencyResult, request: FieldRequest) -> RawResults:
     """``record`` with the potentials ``request`` asks for (:func:`wavebody.post.field.frequency_fields`)."""
-    values = frequency_fields(result, request)
-    if request.points.shape[0]:
-        values["field_points"] = request.points
-    if request.waterline:
-        values["waterline_points"] = waterline_edges(result.prepared.panels.corners)[1]
-    if request.hull:
-        values["panel_corners"] = result.prepared.panels.corners
-    return dataclasses.replace(record, **values)
+    return dataclasses.replace(record, **frequency_fields(result, request))
 
 
 def _checked_field(request: FieldRequest | None, mesh: Mesh, arguments) -> FieldRequest | None:
